@@ -1,0 +1,109 @@
+"""uPlot charts of torques, currents, electrical power and cumulative energy, with a cursor.
+
+Each chart shows one quantity for every unit against time and a vertical cursor line at the
+time being shown. uPlot has no programmatic cursor, so the line is one more series that is
+NaN everywhere except at two extra samples inserted at the cursor time (uPlot draws NaN as a
+gap), spanning the chart's value range. Series are decimated to at most ``max_points``
+samples (min/max per bucket would be better for spiky data; plain striding is our choice,
+it keeps the cursor cheap to move).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import viser
+import viser.uplot as uplot
+
+from specta_mj.exceptions import ConfigError
+
+UNIT_COLORS = ("#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf")
+"""Line colour of unit i (cycled)."""
+CURSOR_COLOR = "#444444"
+
+
+@dataclass(frozen=True, kw_only=True)
+class ChartSpec:
+    """One chart: a title with unit and a (T, n_units) array to plot."""
+
+    title: str
+    values: np.ndarray
+
+
+class TimeCharts:
+    """A stack of uPlot charts in the current GUI container sharing one time axis.
+
+    Args:
+        server: The viser server.
+        time_s: (T,) sample times [s].
+        unit_names: Legend labels, one per column of each chart's values.
+        specs: The charts to draw.
+        max_points: Upper bound on plotted samples per series (>= 2).
+    """
+
+    def __init__(
+        self,
+        server: viser.ViserServer,
+        time_s: np.ndarray,
+        unit_names: tuple[str, ...],
+        specs: list[ChartSpec],
+        max_points: int = 400,
+    ) -> None:
+        if max_points < 2:
+            raise ConfigError("max_points", max_points, "an integer >= 2")
+        stride = max(1, int(np.ceil(len(time_s) / max_points)))
+        idx = np.unique(np.r_[np.arange(0, len(time_s), stride), len(time_s) - 1])
+        self.t = np.asarray(time_s, dtype=float)[idx]
+        self.values = [np.asarray(s.values, dtype=float)[idx] for s in specs]
+        self.ranges = []
+        for v in self.values:
+            finite = v[np.isfinite(v)]
+            lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
+            self.ranges.append((lo, hi) if hi > lo else (lo - 1.0, hi + 1.0))
+        self.cursor_s = float(self.t[0])
+        series = (
+            uplot.Series(label="t [s]"),
+            *(
+                uplot.Series(label=n, stroke=UNIT_COLORS[i % len(UNIT_COLORS)], width=1.5)
+                for i, n in enumerate(unit_names)
+            ),
+            uplot.Series(label="now", stroke=CURSOR_COLOR, width=1.0, dash=[4, 3]),
+        )
+        self.handles = [
+            server.gui.add_uplot(
+                self._data(k, self.cursor_s),
+                series,
+                title=spec.title,
+                aspect=2.0,
+                legend=uplot.Legend(show=True, live=False),
+            )
+            for k, spec in enumerate(specs)
+        ]
+
+    def _data(self, k: int, cursor_s: float) -> tuple[np.ndarray, ...]:
+        """Chart k's columns with the two cursor samples inserted at ``cursor_s``."""
+        t, v = self.t, self.values[k]
+        j = int(np.searchsorted(t, cursor_s))
+        row = np.array([np.interp(cursor_s, t, v[:, u]) for u in range(v.shape[1])])
+        t2 = np.insert(t, [j, j], cursor_s)
+        v2 = np.insert(v, [j, j], row, axis=0)
+        cursor = np.full(len(t2), np.nan)
+        cursor[j : j + 2] = self.ranges[k]
+        return (t2, *v2.T, cursor)
+
+    def set_cursor(self, t_s: float) -> None:
+        """Move every chart's cursor line to time ``t_s`` [s]."""
+        self.cursor_s = float(np.clip(t_s, self.t[0], self.t[-1]))
+        for k, h in enumerate(self.handles):
+            h.data = self._data(k, self.cursor_s)
+
+
+def rollout_chart_specs(recording) -> list[ChartSpec]:
+    """The four charts the issue asks for, from a :class:`~.recording.Recording`."""
+    return [
+        ChartSpec(title="Motor torque [N m]", values=recording.motor_torque_N_m),
+        ChartSpec(title="Motor current [A]", values=recording.current_A),
+        ChartSpec(title="Electrical power U I [W]", values=recording.power_W),
+        ChartSpec(title="Cumulative electrical energy [J]", values=recording.energy_J),
+    ]

@@ -1,0 +1,140 @@
+"""Scene mapping and playback against a viser server on a free port (no browser)."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+import viser
+from test_viewer_fixtures import toy_model, toy_recording
+
+from specta_mj.exceptions import SolutionFormatError
+from specta_mj.viewer.charts import TimeCharts, rollout_chart_specs
+from specta_mj.viewer.playback import Playback
+from specta_mj.viewer.scene import (
+    CLUTCH_OPEN_RGB,
+    CLUTCH_RGB,
+    OPEN_GAP_M,
+    RATCHET_OPEN_RGB,
+    RATCHET_RGB,
+    SpectaScene,
+    lock_engaged,
+)
+
+
+@pytest.fixture()
+def server():
+    s = viser.ViserServer(port=0, verbose=False)
+    yield s
+    s.stop()
+
+
+def _scene(server, rec=None):
+    rec = rec or toy_recording()
+    return SpectaScene(server, toy_model(), rec.ct_names, rec.spring_full_rad), rec
+
+
+def test_lock_engaged_follows_spec_conventions():
+    # Clutches engage at 1, the ratchet holds at lambda = 0.
+    modes = np.array([(0, 0, 0), (1, 1, 0), (0, 1, 1)])
+    assert lock_engaged(modes).tolist() == [
+        [False, True, False],
+        [True, False, False],
+        [False, False, True],
+    ]
+
+
+def test_body_poses_follow_qpos(server):
+    scene, rec = _scene(server)
+    model = scene.model
+    data = mujoco.MjData(model)
+    k = rec.n_frames - 1
+    scene.update(rec.qpos[k], rec.lock_state[k], rec.spring_wind_rad[k])
+    data.qpos[:] = rec.qpos[k]
+    mujoco.mj_kinematics(model, data)
+    link = model.body("link").id
+    groups = [g for g in scene.bodies._mesh_groups if link in g.body_ids]
+    assert groups, "the link's geometry is a batched handle"
+    for g in groups:
+        row = list(g.body_ids).index(link)
+        wxyz = np.asarray(g.handle.batched_wxyzs)[row]
+        # Link at 90 deg about y: quaternion (cos 45, 0, sin 45, 0) up to sign.
+        assert abs(abs(np.dot(wxyz, data.xquat[link])) - 1.0) < 1e-5
+        assert np.allclose(np.asarray(g.handle.batched_positions)[row], data.xpos[link], atol=1e-6)
+    assert abs(rec.qpos[k, 0] - np.pi / 2) < 1e-9
+
+
+def test_lock_colours_and_gaps_show_each_mode(server):
+    scene, _ = _scene(server)
+    locks = np.array([(1, 1, 0), (0, 0, 0)])  # unit1 charging, unit2 locked
+    scene.update(np.zeros(scene.model.nq), locks, np.zeros(2))
+    colors = np.asarray(scene.lock_discs.batched_colors).reshape(2, 3, 3)
+    assert colors[0].tolist() == [list(CLUTCH_RGB), list(RATCHET_OPEN_RGB), list(CLUTCH_OPEN_RGB)]
+    assert colors[1].tolist() == [list(CLUTCH_OPEN_RGB), list(RATCHET_RGB), list(CLUTCH_OPEN_RGB)]
+    pos = np.asarray(scene.lock_discs.batched_positions).reshape(2, 3, 3)
+    shift = pos - scene._lock_base
+    assert np.allclose(shift[0, 0], 0) and np.allclose(shift[0, 1], [OPEN_GAP_M, 0, 0])
+    opac = np.asarray(scene.lock_discs.batched_opacities).reshape(2, 3)
+    assert opac[0].tolist() == pytest.approx([1.0, 0.35, 0.35])
+
+
+def test_wind_bar_height_is_wind_over_full_length(server):
+    scene, rec = _scene(server)
+    wind = np.array([0.25, 1.0]) * rec.spring_full_rad
+    scene.update(np.zeros(scene.model.nq), np.zeros((2, 3)), wind)
+    scales = np.asarray(scene.wind_bars.batched_scales)
+    assert scales[:, 2] == pytest.approx([0.25, 1.0])
+    # Over-wound readings are clamped to the gauge, never drawn past it.
+    scene.update(np.zeros(scene.model.nq), np.zeros((2, 3)), 2 * wind)
+    assert np.asarray(scene.wind_bars.batched_scales)[:, 2] == pytest.approx([0.5, 1.0])
+
+
+def test_slider_seeks_and_play_advances_with_speed(server):
+    scene, rec = _scene(server)
+    pb = Playback(server, scene, rec)
+    pb.time_slider.value = 7.0  # what a browser drag does on the server side
+    assert pb.frame == rec.frame_at(7.0)
+    assert rec.modes(pb.frame) == "DL"
+    assert "CONNECTED" in pb.status.content and "t =   7.000 s" in pb.status.content
+    assert pb.charts.cursor_s == pytest.approx(7.0)
+    pb.seek(1.0)
+    pb.speed_dropdown.value = "2x"
+    pb.set_playing(True)
+    pb.tick(0.5)
+    assert pb.t_s == pytest.approx(2.0)
+    assert pb.time_slider.value == pytest.approx(rec.time_s[pb.frame])
+    pb.set_playing(False)
+    pb.tick(0.5)
+    assert pb.t_s == pytest.approx(2.0)
+
+
+def test_playback_wraps_at_the_end(server):
+    scene, rec = _scene(server)
+    pb = Playback(server, scene, rec, charts=False)
+    pb.seek(9.5)
+    pb.set_playing(True)
+    pb.tick(1.0)
+    assert pb.t_s == pytest.approx(0.5)
+
+
+def test_chart_cursor_is_a_vertical_line_at_the_time(server):
+    rec = toy_recording()
+    charts = TimeCharts(server, rec.time_s, rec.unit_names, rollout_chart_specs(rec), 50)
+    charts.set_cursor(3.3)
+    t, *cols = charts.handles[1].data
+    cursor = cols[-1]
+    (hit,) = np.nonzero(np.isfinite(cursor))
+    assert len(hit) == 2 and np.all(t[hit] == pytest.approx(3.3))
+    lo, hi = rec.current_A.min(), rec.current_A.max()
+    assert cursor[hit].tolist() == pytest.approx([lo, hi], abs=0.05)
+    assert np.all(np.diff(t) >= 0)
+    # The unit curves pass through the cursor at their interpolated value.
+    assert cols[0][hit[0]] == pytest.approx(np.sin(3.3), abs=0.05)
+
+
+def test_recording_rejects_inconsistent_shapes():
+    rec = toy_recording(T=11)
+    with pytest.raises(SolutionFormatError, match=r"'power_W' has shape \(11, 2\), expected"):
+        type(rec)(**{**rec.__dict__, "power_W": rec.power_W[:, :2]})
+    with pytest.raises(SolutionFormatError, match="not strictly increasing"):
+        type(rec)(**{**rec.__dict__, "time_s": rec.time_s[::-1].copy()})
