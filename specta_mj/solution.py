@@ -16,8 +16,11 @@ Format (JSON, ``format = "specta-solution"``, ``format_version = 1``)::
           "name", "kind": "ct" | "continuous",
           "schedule": "CDDDDDDC"  (ct only; one letter per segment: L locked, C charging,
                                    D connected),
-          "current_A", "voltage_V", "motor_speed_rad_s", "motor_angle_rad",     # nodes
-          "spring_wind_rad" (ct only, nodes),
+          "motor_speed_rad_s", "motor_angle_rad",                      # at the N1 nodes
+          "spring_wind_rad" (ct only, at the N1 nodes),
+          "current_A", "voltage_V": [N1 - 1]  # per interval: the current is held constant
+                                    # over each interval (zero-order hold); the voltage is
+                                    # R I + k_t w at the interval's mean speed
           "torque_N_m": [N1 - 1]   # per interval, at the unit's gearbox output (spring side
                                     # for a CT unit, output axis for the continuous unit)
           "energy": {...UnitEnergy...}
@@ -59,7 +62,8 @@ MODE_LOCKS = {"L": (0, 0, 0), "C": (1, 1, 0), "D": (0, 1, 1)}
 
 @dataclass
 class UnitSolution:
-    """One unit's optimal trajectory (arrays at nodes unless noted)."""
+    """One unit's optimal trajectory: speeds, angles and wind at the N1 nodes; current,
+    voltage and torque per interval (N1 - 1, held constant over the interval)."""
 
     name: str
     kind: str
