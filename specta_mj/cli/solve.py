@@ -1,0 +1,279 @@
+"""``specta solve``: energy-optimal SPECTA control for one working point, against the stiff twin.
+
+Prints the text table of :mod:`specta_mj.table` (or, with ``--json``, exactly one JSON object
+on stdout), and optionally writes the solution file (``--out``, atomically) and PNG figures
+(``--plot``). Exit codes: 0 optimal, 1 infeasible or failed (status and reason, no figures
+that look like a result), 2 bad input (one line naming the field, the value and what is
+allowed).
+
+Solver chatter (IPOPT, bonmin) never reaches stdout: it is discarded, or sent to stderr with
+``--verbose``. A failed solve writes neither ``--out`` nor ``--plot``, so an existing
+solution file is kept as it was (our choice: a failed result must not replace a good one).
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import ctypes
+import json
+import math
+import os
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+
+from specta_mj import catalog
+from specta_mj.design import SpectaDesign, StiffDesign
+from specta_mj.design_io import load_design
+from specta_mj.exceptions import ConfigError, UnknownNameError
+from specta_mj.parts import LoadCfg
+from specta_mj.solution import Solution, save_solution
+from specta_mj.table import format_table, solve_summary
+from specta_mj.task import TaskCfg
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``solve`` subcommand."""
+    p = subparsers.add_parser(
+        "solve",
+        help="energy-optimal SPECTA control of one working point vs the stiff actuator",
+        description=(
+            "Minimise SPECTA's electrical energy over the pendulum task (motor currents and the "
+            "lock-state schedule) and compare it with the stiff equivalent."
+        ),
+    )
+    task = p.add_argument_group("task")
+    task.add_argument(
+        "--theta-level",
+        type=float,
+        default=70.0,
+        metavar="DEG",
+        help="mean angle of the oscillation [deg] (default 70)",
+    )
+    task.add_argument(
+        "--dtheta",
+        type=float,
+        default=10.0,
+        metavar="DEG",
+        help="oscillation amplitude [deg] (default 10)",
+    )
+    task.add_argument(
+        "--mgl",
+        type=float,
+        default=15.0,
+        metavar="NM",
+        help="gravity torque MgL [N m] (default 15)",
+    )
+    des = p.add_argument_group("designs")
+    des.add_argument(
+        "--design",
+        metavar="FILE",
+        help="SPECTA design: TOML file or catalog name (default specta-reference)",
+    )
+    des.add_argument(
+        "--stiff-design",
+        metavar="FILE",
+        help="stiff design: TOML file or catalog name (default stiff-reference)",
+    )
+    des.add_argument(
+        "--eta-out",
+        type=float,
+        metavar="ETA",
+        help="override the output gearbox efficiency, in (0, 1]",
+    )
+    ocp = p.add_argument_group("optimal control")
+    ocp.add_argument(
+        "--hysteresis",
+        type=float,
+        default=0.0,
+        metavar="FRACTION",
+        help="spring hysteresis as a fraction of T_spring (default 0; 0.1 = 10 %%)",
+    )
+    ocp.add_argument(
+        "--units",
+        metavar="LIST",
+        help="comma-separated CT units that may be recruited, e.g. unit1; "
+        "'none' for none (default all)",
+    )
+    ocp.add_argument(
+        "--rising-region",
+        action="store_true",
+        help="let the springs use their rising region (default flat region only)",
+    )
+    ocp.add_argument(
+        "--no-recuperation",
+        action="store_true",
+        help="clamp negative electrical power at zero in the objective",
+    )
+    ocp.add_argument(
+        "--n1", type=int, default=250, metavar="N", help="time points over the task (default 250)"
+    )
+    ocp.add_argument(
+        "--n2", type=int, default=8, metavar="N", help="lock-state segments (default 8)"
+    )
+    ocp.add_argument(
+        "--method",
+        choices=("bnb", "bonmin"),
+        default="bnb",
+        help="schedule search: branch and bound over IPOPT NLPs, or bonmin MINLP",
+    )
+    out = p.add_argument_group("output")
+    out.add_argument("--out", metavar="FILE", help="write the solution file (JSON) here")
+    out.add_argument("--plot", metavar="DIR", help="write PNG figures into this folder")
+    out.add_argument(
+        "--json",
+        action="store_true",
+        help="print exactly one JSON object on stdout instead of the table",
+    )
+    out.add_argument(
+        "--verbose", action="store_true", help="show the solver's own output (on stderr)"
+    )
+    p.set_defaults(func=run)
+
+
+def parse_units(text: str | None, design: SpectaDesign) -> tuple[str, ...] | None:
+    """CT unit names from ``--units`` (``None``: all may be recruited; ``"none"``: none).
+
+    Raises:
+        UnknownNameError: a name that is not one of the design's CT units.
+    """
+    if text is None:
+        return None
+    if text.strip().lower() == "none":
+        return ()
+    names = tuple(x.strip() for x in text.split(",") if x.strip())
+    known = [u.name for u in design.ct_units]
+    for name in names:
+        if name not in known:
+            raise UnknownNameError("--units", name, known + ["none"])
+    if not names:
+        raise ConfigError("--units", text, "comma-separated CT unit names, or none")
+    return tuple(dict.fromkeys(names))
+
+
+def _load(path: str | None, default, kind: type, what: str):
+    if path is None:
+        return default
+    design = load_design(path)
+    if not isinstance(design, kind):
+        other = "stiff" if isinstance(design, StiffDesign) else "specta"
+        want = "specta" if kind is SpectaDesign else "stiff"
+        raise ConfigError(what, path, f'a design of kind "{want}" (this one is "{other}")')
+    return design
+
+
+def _check_paths(args: argparse.Namespace) -> None:
+    """Refuse unusable output paths before spending time on the solve."""
+    if args.out is not None and Path(args.out).is_dir():
+        raise ConfigError("--out", args.out, "a file path (this is a folder)")
+    if args.plot is not None and Path(args.plot).exists() and not Path(args.plot).is_dir():
+        raise ConfigError("--plot", args.plot, "a folder (this is a file)")
+
+
+@contextlib.contextmanager
+def solver_output(verbose: bool) -> Iterator[None]:
+    """Keep stdout clean while the solver runs.
+
+    IPOPT and bonmin write to file descriptor 1 from C++; that descriptor is pointed at
+    stderr (``verbose``) or ``/dev/null`` for the duration, and Python-level prints go to
+    stderr.
+    """
+    libc = ctypes.CDLL(None)
+    sys.stdout.flush()
+    libc.fflush(None)
+    try:
+        saved = os.dup(1)
+    except OSError:  # no stdout at all: nothing to protect
+        yield
+        return
+    target = os.dup(2) if verbose else os.open(os.devnull, os.O_WRONLY)
+    os.dup2(target, 1)
+    os.close(target)
+    py_stdout, sys.stdout = sys.stdout, sys.stderr
+    try:
+        yield
+    finally:
+        libc.fflush(None)
+        os.dup2(saved, 1)
+        os.close(saved)
+        sys.stdout = py_stdout
+
+
+def _finite_or_failed(sol: Solution) -> Solution:
+    """Downgrade an 'optimal' solution whose figures are not finite to 'failed'."""
+    if not sol.ok:
+        return sol
+    s = solve_summary(sol)
+    figures = [v for v in s["specta"].values() if isinstance(v, float)]
+    figures += [v for u in s["specta"]["units"] for v in u.values() if isinstance(v, float)]
+    figures += list(s["stiff"].values())
+    if all(math.isfinite(x) for x in figures):
+        return sol
+    sol.status = "failed"
+    sol.message = f"solver returned non-finite energies (was: {sol.message})"
+    return sol
+
+
+def _restiff(sol: Solution, stiff: StiffDesign) -> None:
+    """Recompute the stiff ledger for a stiff design other than the catalog's reference."""
+    from specta_mj.stiff import stiff_baseline
+
+    res = stiff_baseline(stiff, sol.task.profile(sol.t))
+    for violation in res.violations:
+        sys.stderr.write(f"specta: warning: stiff design {stiff.name}: {violation}\n")
+    sol.stiff = res.energy.as_dict()
+
+
+def run(args: argparse.Namespace) -> int:
+    """Execute ``specta solve``; returns the exit code (0 optimal, 1 not optimal)."""
+    from specta_mj.ocp import SolveOptions, solve
+
+    design = _load(args.design, catalog.REFERENCE_SPECTA, SpectaDesign, "--design")
+    stiff = _load(args.stiff_design, catalog.STIFF_REFERENCE, StiffDesign, "--stiff-design")
+    task = TaskCfg(
+        theta_level_deg=args.theta_level,
+        dtheta_deg=args.dtheta,
+        load=LoadCfg(MgL=args.mgl),
+    )
+    options = SolveOptions(
+        N1=args.n1,
+        N2=args.n2,
+        hysteresis=args.hysteresis,
+        rising_region=args.rising_region,
+        units=parse_units(args.units, design),
+        recuperation=not args.no_recuperation,
+        eta_out=args.eta_out,
+        method=args.method,
+    )
+    _check_paths(args)
+    with solver_output(args.verbose):
+        sol = solve(design, task, options)
+    if sol.ok and stiff.fingerprint() != catalog.STIFF_REFERENCE.fingerprint():
+        _restiff(sol, stiff)
+    sol = _finite_or_failed(sol)
+
+    if args.json:
+        sys.stdout.write(json.dumps(solve_summary(sol), allow_nan=False) + "\n")
+    elif sol.ok:
+        sys.stdout.write(format_table(sol) + "\n")
+    if not sol.ok:
+        if not args.json:
+            sys.stderr.write(f"specta: {format_table(sol)}\n")
+        return 1
+
+    if args.out is not None:
+        try:
+            save_solution(sol, args.out)
+        except OSError as e:
+            raise ConfigError("--out", args.out, f"a writable file path ({e.strerror})") from None
+        sys.stderr.write(f"specta: wrote {args.out}\n")
+    if args.plot is not None:
+        from specta_mj.solution_plots import write_solution_plots
+
+        try:
+            paths = write_solution_plots(sol, args.plot)
+        except OSError as e:
+            raise ConfigError("--plot", args.plot, f"a writable folder ({e.strerror})") from None
+        sys.stderr.write(f"specta: wrote {len(paths)} figures to {args.plot}\n")
+    return 0
