@@ -95,7 +95,7 @@ def test_slider_seeks_and_play_advances_with_speed(server):
     pb.time_slider.value = 7.0  # what a browser drag does on the server side
     assert pb.frame == rec.frame_at(7.0)
     assert rec.modes(pb.frame) == "DL"
-    assert "CONNECTED" in pb.status.content and "t =   7.000 s" in pb.status.content
+    assert "CONNECTED" in pb.status.content and "t = 7.000 s" in pb.status.content
     assert pb.charts.cursor_s == pytest.approx(7.0)
     pb.seek(1.0)
     pb.speed_dropdown.value = "2x"
@@ -123,10 +123,11 @@ def test_chart_cursor_is_a_vertical_line_at_the_time(server):
     charts.set_cursor(3.3)
     t, *cols = charts.handles[1].data
     cursor = cols[-1]
-    (hit,) = np.nonzero(np.isfinite(cursor))
+    # On its [0, 1] scale the cursor rises from bottom to top at t = 3.3 s only.
+    (hit,) = np.nonzero((cursor >= 0) & (cursor <= 1))
     assert len(hit) == 2 and np.all(t[hit] == pytest.approx(3.3))
-    lo, hi = rec.current_A.min(), rec.current_A.max()
-    assert cursor[hit].tolist() == pytest.approx([lo, hi], abs=0.05)
+    assert cursor[hit].tolist() == [0.0, 1.0]
+    assert np.all(cursor[: hit[0]] < 0) and np.all(cursor[hit[1] + 1 :] > 1)
     assert np.all(np.diff(t) >= 0)
     # The unit curves pass through the cursor at their interpolated value.
     assert cols[0][hit[0]] == pytest.approx(np.sin(3.3), abs=0.05)

@@ -1,9 +1,11 @@
 """uPlot charts of torques, currents, electrical power and cumulative energy, with a cursor.
 
 Each chart shows one quantity for every unit against time and a vertical cursor line at the
-time being shown. uPlot has no programmatic cursor, so the line is one more series that is
-NaN everywhere except at two extra samples inserted at the cursor time (uPlot draws NaN as a
-gap), spanning the chart's value range. Series are decimated to at most ``max_points``
+time being shown. uPlot has no programmatic cursor, so the line is one more series on its
+own fixed ``[0, 1]`` scale: two extra samples inserted at the cursor time take the values 0
+and 1 (bottom to top of the plot), the samples before it -1 and after it 2, which uPlot
+clips away. (NaN gaps are not an option: viser sends float arrays, and uPlot's auto-range
+turns NaN into an empty chart.) Series are decimated to at most ``max_points``
 samples (min/max per bucket would be better for spiky data; plain striding is our choice,
 it keeps the cursor cheap to move).
 """
@@ -56,11 +58,6 @@ class TimeCharts:
         idx = np.unique(np.r_[np.arange(0, len(time_s), stride), len(time_s) - 1])
         self.t = np.asarray(time_s, dtype=float)[idx]
         self.values = [np.asarray(s.values, dtype=float)[idx] for s in specs]
-        self.ranges = []
-        for v in self.values:
-            finite = v[np.isfinite(v)]
-            lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
-            self.ranges.append((lo, hi) if hi > lo else (lo - 1.0, hi + 1.0))
         self.cursor_s = float(self.t[0])
         series = (
             uplot.Series(label="t [s]"),
@@ -68,7 +65,7 @@ class TimeCharts:
                 uplot.Series(label=n, stroke=UNIT_COLORS[i % len(UNIT_COLORS)], width=1.5)
                 for i, n in enumerate(unit_names)
             ),
-            uplot.Series(label="now", stroke=CURSOR_COLOR, width=1.0, dash=[4, 3]),
+            uplot.Series(label="now", stroke=CURSOR_COLOR, width=1.5, dash=[4, 3], scale="cursor"),
         )
         self.handles = [
             server.gui.add_uplot(
@@ -76,6 +73,10 @@ class TimeCharts:
                 series,
                 title=spec.title,
                 aspect=2.0,
+                scales={
+                    "x": uplot.Scale(time=False),
+                    "cursor": uplot.Scale(auto=False, range=(0.0, 1.0)),
+                },
                 legend=uplot.Legend(show=True, live=False),
             )
             for k, spec in enumerate(specs)
@@ -88,8 +89,9 @@ class TimeCharts:
         row = np.array([np.interp(cursor_s, t, v[:, u]) for u in range(v.shape[1])])
         t2 = np.insert(t, [j, j], cursor_s)
         v2 = np.insert(v, [j, j], row, axis=0)
-        cursor = np.full(len(t2), np.nan)
-        cursor[j : j + 2] = self.ranges[k]
+        cursor = np.full(len(t2), 2.0)
+        cursor[:j] = -1.0
+        cursor[j : j + 2] = (0.0, 1.0)
         return (t2, *v2.T, cursor)
 
     def set_cursor(self, t_s: float) -> None:

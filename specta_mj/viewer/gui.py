@@ -39,7 +39,7 @@ def status_html(
     Badges use the scene's colours (clutches red, ratchet blue); an engaged lock is filled,
     an open one dashed. ``lambda`` is shown engaged when it holds the drum (lambda = 0).
     """
-    rows = [f'<div id="specta-time" style="font-weight:bold">t = {t_s:7.3f} s</div>']
+    rows = [f'<div id="specta-time" style="font-weight:bold">t = {t_s:.3f} s</div>']
     rows.append('<table style="width:100%;font-size:0.85em">')
     engaged = lock_engaged(lock_state)
     for i, name in enumerate(ct_names):

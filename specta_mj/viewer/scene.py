@@ -163,6 +163,22 @@ class SpectaScene:
         ]
         self.lock_state = np.zeros((n, 3), dtype=int)
         self.wind_fraction = np.zeros(n)
+        self._aim_initial_camera()
+
+    def _aim_initial_camera(self) -> None:
+        """Look at the model and the overlays from the front (-y), slightly above.
+
+        The link swings in the x-z plane (hinge about y), so this is the view of the
+        source drawings; distance from the model's extent (our choice).
+        """
+        points = np.vstack([self.model.stat.center[None, :], self.anchors])
+        center = 0.5 * (points.min(axis=0) + points.max(axis=0))
+        radius = max(float(self.model.stat.extent), float(np.ptp(points, axis=0).max()), 0.1)
+        direction = np.array([0.35, -1.0, 0.45])
+        cam = self.server.initial_camera
+        cam.look_at = center
+        cam.position = center + 1.6 * radius * direction / np.linalg.norm(direction)
+        cam.up = (0.0, 0.0, 1.0)
 
     def _lock_positions(self) -> np.ndarray:
         """(n_ct, 3 locks, 3) disc positions when engaged: psi, lambda, gamma side by side."""
