@@ -1,4 +1,5 @@
-"""PNG figures of an optimal solution: unit angles, speeds, torques, lock states, loss bars.
+"""PNG figures of an optimal solution: unit angles, speeds, torques, currents, lock states and
+loss bars SPECTA vs stiff.
 
 Figures are built on matplotlib's Agg canvas directly (no global backend, no display) and
 written atomically. Each figure builder returns the :class:`~matplotlib.figure.Figure`, so
@@ -26,7 +27,7 @@ from specta_mj.parts import TURN
 from specta_mj.solution import Solution, UnitSolution, lock_states
 from specta_mj.table import solve_summary
 
-FIGURES = ("angles", "speeds", "torques", "lock_states", "losses")
+FIGURES = ("angles", "speeds", "torques", "currents", "lock_states", "losses")
 """Names of the PNG files :func:`write_solution_plots` writes (``<name>.png``)."""
 
 LOCK_NAMES = ("psi", "lambda", "gamma")
@@ -131,6 +132,22 @@ def torques_figure(sol: Solution) -> Figure:
     return fig
 
 
+def currents_figure(sol: Solution) -> Figure:
+    """Per unit the motor current [A] and voltage [V] (held per interval) with their limits."""
+    fig, axes = _figure(len(sol.units))
+    for ax, u in zip(axes, sol.units, strict=True):
+        motor = _cfg(sol, u).motor
+        ax.stairs(u.current_A, sol.t, label="current [A]", baseline=None)
+        ax.stairs(u.voltage_V, sol.t, label="voltage [V]", baseline=None)
+        for sign in (-1, 1):
+            ax.axhline(sign * motor.I_nom, color="C0", ls="--", lw=0.8)
+            ax.axhline(sign * motor.U_max, color="C1", ls="--", lw=0.8)
+        ax.set_title(_title(u), loc="left", fontsize=9)
+        ax.legend(loc="upper right", fontsize=8)
+    fig.suptitle("motor currents and voltages (dashed: I_nom, U_max)", fontsize=10)
+    return fig
+
+
 def lock_states_figure(sol: Solution) -> Figure:
     """Per CT unit psi, lambda, gamma over time (stacked 0/1 traces), mode letters on top."""
     ct = [u for u in sol.units if u.kind == "ct"]
@@ -196,6 +213,7 @@ _BUILDERS = {
     "angles": angles_figure,
     "speeds": speeds_figure,
     "torques": torques_figure,
+    "currents": currents_figure,
     "lock_states": lock_states_figure,
     "losses": losses_figure,
 }

@@ -25,13 +25,14 @@ def _mid(x: np.ndarray) -> np.ndarray:
 
 def _idle_ct(name: str, n1: int, n2: int, wind_rad: np.ndarray, letter: str) -> UnitSolution:
     zeros = np.zeros(n1)
+    held = np.zeros(n1 - 1)
     energy = UnitEnergy(
         name=name, energy_J=0.0, energy_no_regen_J=0.0, joule_J=0.0, friction_J=0.0,
         gearing_J=0.0, kinetic_J=0.0, delivered_J=0.0,
     )  # fmt: skip
     return UnitSolution(
-        name=name, kind="ct", current_A=zeros, voltage_V=zeros, motor_speed_rad_s=zeros,
-        motor_angle_rad=zeros, torque_N_m=np.zeros(n1 - 1), energy=energy.as_dict(),
+        name=name, kind="ct", current_A=held, voltage_V=held, motor_speed_rad_s=zeros,
+        motor_angle_rad=zeros, torque_N_m=held, energy=energy.as_dict(),
         schedule=letter * n2, spring_wind_rad=wind_rad,
     )  # fmt: skip
 
@@ -49,8 +50,9 @@ def fixture_solution(
     prof = task.profile(t)
     og = design.output_gearbox
     w_ax = og.n * prof.omega
-    a_ax = og.n * prof.alpha
-    T_ax = ph.gearbox_input_torque(prof.torque, prof.omega, og.n, og.eta)
+    # Interval rule of the solution format: means of the two nodes.
+    T_link_bar, omega_bar = _mid(prof.torque), _mid(prof.omega)
+    T_ax_bar = ph.gearbox_input_torque(T_link_bar, omega_bar, og.n, og.eta)
 
     ct = design.ct_units
     units = []
@@ -63,25 +65,27 @@ def fixture_solution(
         else:
             units.append(_idle_ct(u.name, n1, n2, np.full(n1, u.spring.rising_rad), "L"))
 
+    # Continuous unit, per interval as the solution format holds it: current constant over
+    # the interval (zero-order hold), speeds at the interval mean, acceleration constant.
     c = design.continuous
     m, gb = c.motor, c.gearbox
-    T_q = T_ax - T_spring
-    w_m, a_m = gb.n * w_ax, gb.n * a_ax
-    I = ph.motor_current(
-        m, c.J_motor_side, a_m, w_m, ph.gearbox_input_torque(T_q, w_ax, gb.n, gb.eta)
-    )
-    U = ph.motor_voltage(m, I, w_m)
+    h = np.diff(t)
+    w_m = gb.n * w_ax
+    a_m, w_m_bar, w_ax_bar = np.diff(w_m) / h, _mid(w_m), _mid(w_ax)
+    T_q = T_ax_bar - T_spring
+    T_in = ph.gearbox_input_torque(T_q, w_ax_bar, gb.n, gb.eta)
+    I = ph.motor_current(m, c.J_motor_side, a_m, w_m_bar, T_in)
+    U = ph.motor_voltage(m, I, w_m_bar)
     P = U * I
-    integ = ph.trapezoid
     e_q = UnitEnergy(
         name=c.name,
-        energy_J=integ(P, t),
-        energy_no_regen_J=integ(np.maximum(P, 0.0), t),
-        joule_J=integ(ph.joule_loss_W(m, I), t),
-        friction_J=integ(ph.friction_loss_W(m, w_m), t),
-        gearing_J=integ(ph.gearing_loss_W(T_q, w_ax, gb.eta), t),
-        kinetic_J=integ(c.J_motor_side * a_m * w_m, t),
-        delivered_J=integ(T_q * w_ax, t),
+        energy_J=float(np.sum(P * h)),
+        energy_no_regen_J=float(np.sum(np.maximum(P, 0.0) * h)),
+        joule_J=float(np.sum(ph.joule_loss_W(m, I) * h)),
+        friction_J=float(np.sum(ph.friction_loss_W(m, w_m_bar) * h)),
+        gearing_J=float(np.sum(ph.gearing_loss_W(T_q, w_ax_bar, gb.eta) * h)),
+        kinetic_J=float(np.sum(c.J_motor_side * a_m * w_m_bar * h)),
+        delivered_J=float(np.sum(T_q * w_ax_bar * h)),
     )
     units.append(
         UnitSolution(
@@ -91,15 +95,15 @@ def fixture_solution(
             voltage_V=U,
             motor_speed_rad_s=w_m,
             motor_angle_rad=gb.n * og.n * prof.theta,
-            torque_N_m=_mid(T_q),
+            torque_N_m=T_q,
             energy=e_q.as_dict(),
         )  # fmt: skip
     )
-    out_J = integ(ph.gearing_loss_W(prof.torque, prof.omega, og.eta), t)
-    link_J = integ(prof.torque * prof.omega, t)
-    # Discrete work the spring gives the axis (same rule as the unit ledgers): the stored
-    # energy changes by minus that.
-    stored_J = -integ(T_spring * w_ax, t)
+    # Output gearbox and link; the axis torque is the continuous unit's plus the spring's.
+    out_J = float(np.sum(ph.gearing_loss_W(T_link_bar, omega_bar, og.eta) * h))
+    link_J = float(np.sum(T_link_bar * omega_bar * h))
+    # The stored energy changes by minus the work the spring gives the axis.
+    stored_J = -float(np.sum(T_spring * w_ax_bar * h))
     joule = sum(x.energy["joule_J"] for x in units)
     friction = sum(x.energy["friction_J"] for x in units)
     gearing = sum(x.energy["gearing_J"] for x in units)
@@ -135,7 +139,7 @@ def fixture_solution(
             "torque_N_m": prof.torque,
         },
         units=units,
-        output_gearbox={"gearing_J": out_J, "axis_torque_N_m": _mid(T_ax)},
+        output_gearbox={"gearing_J": out_J, "axis_torque_N_m": T_ax_bar},
         totals=totals,
         stiff=stiff,
         solve_time_s=0.0,
