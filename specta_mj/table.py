@@ -121,6 +121,9 @@ def format_table(sol: Solution) -> str:
         f"{st['energy_no_regen_J']:.3f} J, gain "
         f"{_gain(st['energy_no_regen_J'], sp['energy_no_regen_J'])}",
     ]
+    hysteresis_J = sol.totals.get("hysteresis_J", 0.0)
+    if hysteresis_J:
+        lines.append(f"spring hysteresis       {hysteresis_J:.3f} J dissipated in the springs")
     residual = sol.totals.get("balance_residual_J")
     if residual is not None:
         lines.append(
