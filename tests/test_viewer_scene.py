@@ -14,7 +14,9 @@ from specta_mj.viewer.playback import Playback
 from specta_mj.viewer.scene import (
     CLUTCH_OPEN_RGB,
     CLUTCH_RGB,
-    OPEN_GAP_M,
+    CLUTCH_WIDTH_M,
+    OPEN_OPACITY,
+    PAWL_LIFT_M,
     RATCHET_OPEN_RGB,
     RATCHET_RGB,
     SpectaScene,
@@ -64,18 +66,22 @@ def test_body_poses_follow_qpos(server):
     assert abs(rec.qpos[k, 0] - np.pi / 2) < 1e-9
 
 
-def test_lock_colours_and_gaps_show_each_mode(server):
+def test_lock_colours_and_shapes_show_each_mode(server):
     scene, _ = _scene(server)
     locks = np.array([(1, 1, 0), (0, 0, 0)])  # unit1 charging, unit2 locked
     scene.update(np.zeros(scene.model.nq), locks, np.zeros(2))
-    colors = np.asarray(scene.lock_discs.batched_colors).reshape(2, 3, 3)
-    assert colors[0].tolist() == [list(CLUTCH_RGB), list(RATCHET_OPEN_RGB), list(CLUTCH_OPEN_RGB)]
-    assert colors[1].tolist() == [list(CLUTCH_OPEN_RGB), list(RATCHET_RGB), list(CLUTCH_OPEN_RGB)]
-    pos = np.asarray(scene.lock_discs.batched_positions).reshape(2, 3, 3)
-    shift = pos - scene._lock_base
-    assert np.allclose(shift[0, 0], 0) and np.allclose(shift[0, 1], [OPEN_GAP_M, 0, 0])
-    opac = np.asarray(scene.lock_discs.batched_opacities).reshape(2, 3)
-    assert opac[0].tolist() == pytest.approx([1.0, 0.35, 0.35])
+    # Clutches in order unit1 psi, unit1 gamma, unit2 psi, unit2 gamma.
+    colors = np.asarray(scene.clutches.batched_colors).tolist()
+    assert colors == [list(CLUTCH_RGB)] + [list(CLUTCH_OPEN_RGB)] * 3
+    width = np.asarray(scene.clutches.batched_scales)[:, 2]
+    assert width.tolist() == pytest.approx([CLUTCH_WIDTH_M] + [CLUTCH_WIDTH_M / 2] * 3)
+    assert np.asarray(scene.clutches.batched_opacities).tolist() == pytest.approx(
+        [1.0, OPEN_OPACITY, OPEN_OPACITY, OPEN_OPACITY]
+    )
+    pawl_colors = np.asarray(scene.pawls.batched_colors).tolist()
+    assert pawl_colors == [list(RATCHET_OPEN_RGB), list(RATCHET_RGB)]
+    lift = np.asarray(scene.pawls.batched_positions) - scene.lock_sites[:, 1]
+    assert np.allclose(lift, [[0, 0, -PAWL_LIFT_M], [0, 0, 0]])
 
 
 def test_wind_bar_height_is_wind_over_full_length(server):
