@@ -1,0 +1,217 @@
+"""Energy-optimal SPECTA control for one task: the schedule search, the final joint NLP, the
+stiff baseline, packed into a :class:`~specta_mj.solution.Solution`."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from specta_mj.design import SpectaDesign
+from specta_mj.exceptions import ConfigError, UnknownNameError
+from specta_mj.ocp.bnb import MAX_CT_UNITS, SearchResult, branch_and_bound, continuous_table
+from specta_mj.ocp.discretization import segment_edges
+from specta_mj.ocp.ledger import evaluate
+from specta_mj.ocp.limits import check_task
+from specta_mj.ocp.nlp import ScheduleNLP
+from specta_mj.ocp.options import SolveOptions
+from specta_mj.ocp.params import output_eta, task_params
+from specta_mj.ocp.schedules import unit_schedules
+from specta_mj.solution import Solution
+from specta_mj.stiff import stiff_baseline
+from specta_mj.task import TaskCfg
+
+
+def mode_box(schedules: list[str], n_ct: int, n_segments: int) -> np.ndarray:
+    """(n_ct, N2, 2) 0/1 values of (cC, cD) for fixed schedules."""
+    box = np.zeros((n_ct, n_segments, 2))
+    for i, s in enumerate(schedules):
+        for j, c in enumerate(s):
+            box[i, j, 0] = c == "C"
+            box[i, j, 1] = c == "D"
+    return box
+
+
+class OcpSolver:
+    """The OCP for one design and options; build once, solve many tasks.
+
+    Raises:
+        UnknownNameError: ``options.units`` names a unit the design does not have.
+        ConfigError: the design has more CT units than the search handles.
+    """
+
+    def __init__(self, design: SpectaDesign, options: SolveOptions | None = None):
+        options = options or SolveOptions()
+        if not isinstance(design, SpectaDesign):
+            raise ConfigError("design", getattr(design, "name", design), "a SPECTA design")
+        names = [u.name for u in design.ct_units]
+        for n in options.units or ():
+            if n not in names:
+                raise UnknownNameError("units", n, names)
+        if len(design.ct_units) > MAX_CT_UNITS and options.method == "bnb":
+            raise ConfigError(
+                "ct_units (count)", len(design.ct_units),
+                f"<= {MAX_CT_UNITS} for method bnb (use method bonmin)",
+            )  # fmt: skip
+        self.design, self.options = design, options
+        self.recruitable = [options.units is None or n in options.units for n in names]
+        self.joint = ScheduleNLP(design, options)
+        self._unit_nlps: dict[int, ScheduleNLP] = {}
+
+    def unit_nlp(self, i: int) -> ScheduleNLP:
+        """Stand-alone NLP of CT unit ``i`` (built on first use)."""
+        if i not in self._unit_nlps:
+            self._unit_nlps[i] = ScheduleNLP(self.design, self.options, [i], continuous=False)
+        return self._unit_nlps[i]
+
+    # -- search ---------------------------------------------------------------------------
+
+    def _search(self, params, profile) -> SearchResult:
+        opt, n_ct = self.options, len(self.design.ct_units)
+        nlp = self.joint
+        h = float(params[0])
+        spaces = [
+            unit_schedules(
+                u, nlp.springs[i], profile.theta, nlp.seg, opt.N2,
+                self.design.output_gearbox.n, h, self.recruitable[i],
+            )  # fmt: skip
+            for i, u in enumerate(self.design.ct_units)
+        ]
+        table = continuous_table(self.design, opt, nlp.springs, params, nlp.seg)
+
+        def solve_unit(i: int, schedule: str):
+            if set(schedule) == {"L"}:
+                return 0.0, None, ""
+            un = self.unit_nlp(i)
+            box = mode_box([schedule if k == i else "L" * opt.N2 for k in range(n_ct)], n_ct, opt.N2)
+            r = un.solve(params, *un.mode_bounds(box, box))
+            if not r.success:
+                return np.inf, None, r.status if "Infeasible" not in r.status else ""
+            return r.objective_J, r, ""
+
+        return branch_and_bound(table, spaces, solve_unit)
+
+    def _warm_start(self, result: SearchResult, params) -> np.ndarray:
+        nlp = self.joint
+        x0 = nlp.initial_guess(params)
+        for i, r in result.unit_solutions.items():
+            if r is None:
+                continue
+            un = self.unit_nlp(i)
+            for key in (f"w{i}", f"th{i}", f"I{i}", f"p{i}"):
+                if key in un.layout.offsets and key in nlp.layout.offsets:
+                    x0[nlp.layout.offsets[key]] = r.x[un.layout.offsets[key]]
+        return x0
+
+    # -- public ---------------------------------------------------------------------------
+
+    def solve(self, task: TaskCfg) -> Solution:
+        """Energy-optimal currents and lock schedule for ``task``.
+
+        Never raises for a solver failure: the Solution's ``status`` is ``"infeasible"`` or
+        ``"failed"`` with the reason in ``message``.
+
+        Raises:
+            TaskBeyondLimitsError: the task is beyond the design's data-sheet limits.
+        """
+        t_start = time.perf_counter()
+        opt, design = self.options, self.design
+        n_ct = len(design.ct_units)
+        params, profile, _, _ = task_params(design, task, opt.N1, opt.eta_out)
+        hyst = max([s.hysteresis for s in self.joint.springs], default=0.0)
+        check_task(design, task, profile, output_eta(design, opt.eta_out), hyst)
+        stiff = self._stiff(task, profile)
+        base = dict(design=design, task=task, options=opt.as_dict(), stiff=stiff)
+
+        if opt.method == "bonmin":
+            from specta_mj.ocp.minlp import solve_minlp
+
+            schedules, nlp_count, note = solve_minlp(self.joint, params)
+            if schedules is None:
+                return self._fail("infeasible" if "nfeasible" in note else "failed", note,
+                                  base, t_start, nlp_count)  # fmt: skip
+            x0 = None
+        else:
+            result = self._search(params, profile)
+            nlp_count = result.nlp_count
+            if not result.schedules:
+                return self._fail(
+                    "infeasible",
+                    "no lock schedule satisfies the bounds (current, voltage, torque, wind)",
+                    base, t_start, nlp_count,
+                )  # fmt: skip
+            schedules = result.schedules
+            x0 = self._warm_start(result, params)
+
+        box = mode_box(schedules, n_ct, opt.N2)
+        r = self.joint.solve(params, *self.joint.mode_bounds(box, box), x0=x0)
+        nlp_count += 1
+        if not r.success:
+            return self._fail("failed", f"final NLP: IPOPT {r.status}", base, t_start, nlp_count)
+        units, og, totals = evaluate(self.joint, r.x, params, profile, schedules)
+        message = "optimal schedule by branch and bound" if opt.method == "bnb" else "bonmin"
+        if opt.method == "bnb" and opt.rising_region:
+            message += (
+                "; rising region: connected springs' torque depends on the wind, the search's "
+                "separation is approximate there"
+            )
+        return Solution(
+            status="optimal",
+            message=message,
+            t=profile.t,
+            segment_edges_s=segment_edges(profile.t, self.joint.seg),
+            link={
+                "theta_rad": profile.theta,
+                "omega_rad_s": profile.omega,
+                "alpha_rad_s2": profile.alpha,
+                "torque_N_m": profile.torque,
+            },
+            units=units,
+            output_gearbox=og,
+            totals=totals,
+            solve_time_s=time.perf_counter() - t_start,
+            nlp_count=nlp_count,
+            **base,
+        )
+
+    def _stiff(self, task: TaskCfg, profile) -> dict:
+        from specta_mj.catalog import STIFF_REFERENCE
+
+        res = stiff_baseline(self.stiff_design or STIFF_REFERENCE, profile)
+        d = res.energy.as_dict()
+        d["violations"] = list(res.violations)
+        return d
+
+    stiff_design = None
+    """The stiff design to compare with (None: the catalog's STIFF_REFERENCE)."""
+
+    @staticmethod
+    def _fail(status, message, base, t_start, nlp_count) -> Solution:
+        return Solution(
+            status=status,
+            message=message,
+            solve_time_s=time.perf_counter() - t_start,
+            nlp_count=nlp_count,
+            **base,
+        )
+
+
+_CACHE: dict = {}
+
+
+def solve(
+    design: SpectaDesign,
+    task: TaskCfg,
+    options: SolveOptions | None = None,
+    stiff_design=None,
+) -> Solution:
+    """Solve the OCP for one task (reuses a built solver per design and options)."""
+    options = options or SolveOptions()
+    key = (design, options)
+    if key not in _CACHE:
+        if len(_CACHE) > 8:
+            _CACHE.clear()
+        _CACHE[key] = OcpSolver(design, options)
+    solver = _CACHE[key]
+    solver.stiff_design = stiff_design
+    return solver.solve(task)
