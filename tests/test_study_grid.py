@@ -83,3 +83,13 @@ def test_bad_values_are_refused_before_any_work():
         expand(SweepCfg(hysteresis=(2.0,)))
     with pytest.raises(ConfigError, match=r"^--design = 'stiff-reference' is invalid"):
         expand(SweepCfg(designs=("stiff-reference",)))
+
+
+def test_joined_paths_move_together():
+    path = "unit2.gearbox.eta+unit3.gearbox.eta"
+    pts = expand(SweepCfg(overrides=(parse_set(f"{path}=0.59,0.8"),)))
+    assert [(p.design.ct_units[1].gearbox.eta, p.design.continuous.gearbox.eta) for p in pts] == [
+        (0.59, 0.59),
+        (0.8, 0.8),
+    ]
+    assert [p.coords[path] for p in pts] == [0.59, 0.8]

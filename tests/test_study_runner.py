@@ -95,3 +95,55 @@ def test_dask_local_cluster_gives_the_same_table(tmp_path):
     assert (s.computed, s.failed_now) == (15, 6)
     _run(tmp_path / "local", workers=0)
     assert_same_table(load_results(tmp_path / "dask"), load_results(tmp_path / "local"))
+
+
+RESUME_SCRIPT = """
+import sys
+sys.path.insert(0, {tests!r})
+from test_study_runner import _run
+s = _run({root!r}, workers=2)
+print(s.computed, s.skipped, s.failed_total)
+"""
+
+
+def _records(root):
+    return {p.name: p.read_bytes() for p in (root / "points").glob("*.json")}
+
+
+def _sweep_process(root):
+    import subprocess
+    import sys
+
+    code = RESUME_SCRIPT.format(tests=os.path.dirname(__file__), root=str(root))
+    env = {**os.environ, "SPECTA_FAKE_SLEEP": "0.3"}
+    return subprocess.Popen(
+        [sys.executable, "-c", code], env=env, start_new_session=True, stdout=subprocess.PIPE
+    )
+
+
+def test_kill_9_mid_sweep_then_resume_equals_uninterrupted(tmp_path):
+    import signal
+
+    root = tmp_path / "killed"
+    proc = _sweep_process(root)
+    deadline = time.monotonic() + 120
+    while not (root / "points").exists() or len(_records(root)) < 4:
+        assert proc.poll() is None, "the sweep finished before it could be killed"
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)  # the driver, the forkserver and the workers
+    proc.wait()
+    before = _records(root)
+    assert 4 <= len(before) < 15
+    resumed = _sweep_process(root)
+    out, _ = resumed.communicate(timeout=120)
+    computed, skipped, failed = map(int, out.split())
+    assert resumed.returncode == 0
+    assert (computed, skipped, failed) == (15 - len(before), len(before), 6)
+    after = _records(root)
+    assert all(after[name] == data for name, data in before.items())  # nothing recomputed
+    assert len(after) == 15 == len(set(load_results(root).key))  # nothing lost, no duplicate
+    # a write cut by the kill leaves at most a hidden temporary file, never a partial record
+    assert all(p.name.startswith(".") for p in root.glob("**/*.tmp"))
+    _run(tmp_path / "straight", workers=0)
+    assert_same_table(load_results(root), load_results(tmp_path / "straight"))

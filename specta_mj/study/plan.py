@@ -43,7 +43,8 @@ class SweepCfg:
     designs: tuple[str, ...] = ("specta-reference",)
     """SPECTA design files or catalog design names."""
     overrides: tuple[tuple[str, tuple], ...] = ()
-    """``(dotted path, values)`` pairs, swept as a cartesian product."""
+    """``(dotted path, values)`` pairs, swept as a cartesian product; ``a+b`` as the path
+    sets both fields to each value (e.g. the two GP22HP of the reference build)."""
     stiff: str = "stiff-reference"
     """The stiff equivalent (file or catalog name)."""
     options: dict = field(default_factory=dict)
@@ -125,6 +126,17 @@ def _load_specta(source: str) -> SpectaDesign:
     return d
 
 
+def _override(design: SpectaDesign, base: str, path: str, value) -> SpectaDesign:
+    try:
+        return with_override(design, path, value)
+    except UnknownNameError as e:
+        raise ConfigError(
+            f"--set {path}", e.value, f"a path of design {base!r}: {e.allowed}"
+        ) from None
+    except ConfigError as e:
+        raise ConfigError(f"--set {path}", value, e.allowed) from None
+
+
 def _design_variants(cfg: SweepCfg) -> list[tuple[dict, SpectaDesign]]:
     """(coords, design) for every design x override combination; every value is checked."""
     bases = [(src, _load_specta(src)) for src in cfg.designs]
@@ -137,14 +149,8 @@ def _design_variants(cfg: SweepCfg) -> list[tuple[dict, SpectaDesign]]:
             design = base
             coords = {"design": label}
             for (path, _), value in zip(cfg.overrides, combo, strict=True):
-                try:
-                    design = with_override(design, path, value)
-                except UnknownNameError as e:
-                    raise ConfigError(
-                        f"--set {path}", e.value, f"a path of design {base.name!r}: {e.allowed}"
-                    ) from None
-                except ConfigError as e:
-                    raise ConfigError(f"--set {path}", value, e.allowed) from None
+                for sub in path.split("+"):  # "a.eta+b.eta=..." sets both to each value
+                    design = _override(design, base.name, sub, value)
                 coords[path] = value
             out.append((coords, design))
     return out

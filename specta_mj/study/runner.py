@@ -100,8 +100,9 @@ def _local(points: list[PointSpec], point_fn: PointFn, workers: int) -> Iterator
     for _attempt in range(POOL_RESTARTS + 1):
         if not todo:
             return
-        pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=_worker_init,
-                                   initargs=(os.getpid(),))  # fmt: skip
+        pool = ProcessPoolExecutor(
+            workers, mp_context=ctx, initializer=_worker_init, initargs=(os.getpid(),)
+        )
         futures = {pool.submit(point_fn, p): p for p in todo.values()}
         try:
             for fut in as_completed(futures):
@@ -199,8 +200,14 @@ def run_sweep(
     todo = [p for p in points if p.key not in keep]
     failed_before = sum(1 for s in keep.values() if s != OK_STATUS)
     failed_now = 0
-    bar = tqdm(total=len(points), initial=len(keep), unit="pt", desc="sweep",
-               disable=not progress, dynamic_ncols=True)  # fmt: skip
+    bar = tqdm(
+        total=len(points),
+        initial=len(keep),
+        unit="pt",
+        desc="sweep",
+        disable=not progress,
+        dynamic_ncols=True,
+    )
     bar.set_postfix(failed=failed_before)
     computed = 0
     try:
