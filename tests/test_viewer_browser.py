@@ -3,19 +3,23 @@
 from __future__ import annotations
 
 import io
-import threading
+import os
+import re
+import signal
+import subprocess
+import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import pytest
-import viser
-from test_viewer_fixtures import toy_model, toy_recording
+from test_viewer_fixtures import reference_log
 
-from specta_mj.viewer.playback import Playback
-from specta_mj.viewer.scene import SpectaScene
+from specta_mj.rollout_log import save_rollout_log
 
 CHROMIUM = Path("/usr/bin/chromium")
+SPECTA_MAIN = "import sys; from specta_mj.cli import main; sys.exit(main(sys.argv[1:]))"
+"""The ``specta`` console script, run by the test's own interpreter."""
 CHROMIUM_ARGS = [
     "--no-sandbox",
     "--disable-gpu",
@@ -62,48 +66,58 @@ def _wait_for_scene(page, timeout_s: float = 30.0) -> np.ndarray:
         time.sleep(0.5)
 
 
-def test_browser_shows_scene_and_slider_moves_it(tmp_path):
+def _slider_click(page, fraction: float) -> None:
+    track = page.locator(".mantine-Slider-root").first
+    box = track.bounding_box()
+    page.mouse.click(box["x"] + fraction * box["width"], box["y"] + box["height"] / 2)
+
+
+def test_cli_view_serves_a_log_end_to_end(tmp_path):
+    """``specta view LOG --port 0`` prints its URL; the page shows and scrubs the rollout."""
     playwright = pytest.importorskip("playwright.sync_api")
-    server = viser.ViserServer(port=0, verbose=False)
-    rec = toy_recording()
-    scene = SpectaScene(server, toy_model(), rec.ct_names, rec.spring_full_rad)
-    playback = Playback(server, scene, rec)
-    loop = threading.Thread(target=playback.run, daemon=True)
-    loop.start()
+    log = tmp_path / "reference_rollout.npz"
+    save_rollout_log(reference_log(T=2001), log)
+    proc = subprocess.Popen(
+        [sys.executable, "-c", SPECTA_MAIN, "view", str(log), "--port", "0"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
     try:
+        line = proc.stdout.readline()
+        match = re.search(r"http://localhost:(\d+)", line)
+        assert match, f"no URL printed: {line!r}"
+        url = f"http://127.0.0.1:{match.group(1)}/"
         with playwright.sync_playwright() as p:
             browser = p.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
             try:
-                page = browser.new_page(viewport={"width": 1280, "height": 800})
-                page.goto(f"http://127.0.0.1:{server.get_port()}/")
-                page.wait_for_selector("canvas", timeout=30_000)
+                page = browser.new_page(viewport={"width": 1100, "height": 700})
+                page.goto(url)
                 page.wait_for_selector("#specta-time", timeout=30_000)
                 before = _wait_for_scene(page)
-                (tmp_path / "before.png").write_bytes(page.screenshot())
                 assert _non_background_fraction(before) > 0.02, "3D view is blank"
-                assert "t = 0.000 s" in page.locator("#specta-time").inner_text()
-
-                # Click 80 % along the time slider's track, as a user would.
-                track = page.locator(".mantine-Slider-root").first
-                box = track.bounding_box()
-                page.mouse.click(box["x"] + 0.8 * box["width"], box["y"] + box["height"] / 2)
-                deadline = time.monotonic() + 10
-                while playback.t_s < 1.0 and time.monotonic() < deadline:
-                    time.sleep(0.1)
-                assert playback.t_s == pytest.approx(8.0, abs=0.5)
-                assert rec.modes(playback.frame) == "DL"
+                panel = page.locator("#specta-time").locator("xpath=..")
+                assert "CHARGING" in panel.inner_text()
+                _slider_click(page, 0.5)
                 page.wait_for_function(
-                    "document.querySelector('#specta-time').innerText.indexOf('0.000 s') < 0",
+                    "document.querySelector('#specta-time').innerText.indexOf('t = 0.000') < 0",
                     timeout=10_000,
                 )
-                time.sleep(1.0)  # let the new poses reach the renderer
+                t_shown = float(re.search(r"t = ([\d.]+) s", panel.inner_text()).group(1))
+                assert 20.0 < t_shown < 30.0
+                assert "CONNECTED" in panel.inner_text()
+                time.sleep(1.0)
                 after = _pixels(page.locator("canvas").first.screenshot())
-                (tmp_path / "after.png").write_bytes(page.screenshot())
                 changed = float(np.mean(np.abs(after - before).sum(axis=-1) > 60))
                 assert changed > 0.002, f"scene did not change after scrubbing ({changed:.4f})"
             finally:
                 browser.close()
     finally:
-        playback.stop()
-        loop.join(timeout=5)
-        server.stop()
+        proc.send_signal(signal.SIGINT)
+        try:
+            code = proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            code = proc.wait()
+    assert code == 0, proc.stderr.read()

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import html
+import io
 
 import numpy as np
 import viser
@@ -73,9 +75,13 @@ def check_port(port: int) -> int:
 
 
 def start_server(port: int, host: str = "0.0.0.0") -> viser.ViserServer:
-    """A viser server on ``port``, or on the next free port (printed) when it is in use."""
+    """A viser server on ``port``, or on the next free port (printed) when it is in use.
+
+    viser's own banner is swallowed: the CLI prints one line with the URL instead.
+    """
     check_port(port)
-    server = viser.ViserServer(host=host, port=port, verbose=False)
+    with contextlib.redirect_stdout(io.StringIO()):
+        server = viser.ViserServer(host=host, port=port, verbose=False)
     bound = server.get_port()
     if port != 0 and bound != port:
         print(f"specta view: port {port} is in use, using port {bound}", flush=True)
@@ -83,5 +89,6 @@ def start_server(port: int, host: str = "0.0.0.0") -> viser.ViserServer:
 
 
 def server_url(server: viser.ViserServer) -> str:
-    """The http URL a local browser opens."""
-    return f"http://localhost:{server.get_port()}"
+    """The http URL to open (``localhost`` when bound to all interfaces)."""
+    host = server.get_host()
+    return f"http://{'localhost' if host in ('0.0.0.0', '') else host}:{server.get_port()}"

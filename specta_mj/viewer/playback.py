@@ -146,3 +146,23 @@ class Playback:
     def stop(self) -> None:
         """Make :meth:`run` return."""
         self._stop.set()
+
+
+def prepare_playback(path: str):
+    """Load ``path`` (log or solution) now; return ``start(server) -> Playback``.
+
+    Loading before the server starts means a bad file fails with its one-line error
+    without ever opening a port.
+
+    Raises:
+        SolutionFormatError: see :func:`specta_mj.viewer.source.open_source`.
+    """
+    from specta_mj.viewer.source import open_source
+
+    model, recording = open_source(path)
+
+    def start(server: viser.ViserServer) -> Playback:
+        scene = SpectaScene(server, model, recording.ct_names, recording.spring_full_rad)
+        return Playback(server, scene, recording)
+
+    return start
