@@ -21,7 +21,7 @@
     <geom name="unit3/gearbox_housing" size="0.022 0.012" pos="0 -0.126 0.3" quat="0.707107 -0.707107 0 0" type="cylinder" rgba="0.2 0.35 0.7 1"/>
     <geom name="output_gearbox_housing" size="0.04 0.03 0.04" pos="0 0.42 0.3" type="box" rgba="0.2 0.35 0.7 1"/>
     <body name="output_axis" pos="0 0 0.3">
-      <inertial pos="0 0 0" mass="0.05" diaginertia="2e-05 2e-05 2e-05"/>
+      <inertial pos="0 0 0" mass="0.05" diaginertia="0.00015 0.00015 0.00015"/>
       <joint name="output_axis" axis="0 1 0"/>
       <geom name="output_axis_shaft" size="0.008 0.25" pos="0 0.17 0" quat="0.707107 -0.707107 0 0" type="cylinder" rgba="0.75 0.77 0.8 1"/>
       <geom size="0.012 0.01 0.003" pos="0 -0.05 0.01" type="box" rgba="0.8 0.15 0.15 1"/>
@@ -35,7 +35,7 @@
       <geom size="0.012 0.003 0.002" pos="0 -0.045 0" type="box" rgba="0.95 0.55 0.1 1"/>
     </body>
     <body name="unit1/drum" pos="0 0.14 0.12">
-      <inertial pos="0 0 0" mass="0.05" diaginertia="5e-05 5e-05 5e-05"/>
+      <inertial pos="0 0 0" mass="0.05" diaginertia="0.0001 0.0001 0.0001"/>
       <joint name="unit1/drum" solreflimit="0.002" solimplimit="0.9999 0.9999" solreffriction="0.002" solimpfriction="0.9999 0.9999" range="0 62.8319" frictionloss="0.03" axis="0 1 0" limited="true"/>
       <geom name="unit1/psi_disc" size="0.026 0.004" pos="0 -0.028 0" quat="0.707107 -0.707107 0 0" type="cylinder" rgba="0.95 0.55 0.1 1"/>
       <geom name="unit1/drum" size="0.045 0.016" quat="0.707107 -0.707107 0 0" type="cylinder" rgba="0.75 0.77 0.8 1"/>
@@ -45,7 +45,7 @@
       <site name="unit1/wind_marker" pos="0.045 0 0"/>
     </body>
     <body name="unit1/pulley" pos="0 0.19 0.12">
-      <inertial pos="0 0 0" mass="0.05" diaginertia="1e-05 1e-05 1e-05"/>
+      <inertial pos="0 0 0" mass="0.05" diaginertia="5e-05 5e-05 5e-05"/>
       <joint name="unit1/pulley" axis="0 1 0"/>
       <geom name="unit1/gamma_disc_out" size="0.026 0.004" pos="0 -0.016 0" quat="0.707107 -0.707107 0 0" type="cylinder" rgba="0.95 0.55 0.1 1"/>
       <geom name="unit1/pulley" size="0.03 0.008" quat="0.707107 -0.707107 0 0" type="cylinder" rgba="0.75 0.77 0.8 1"/>
@@ -58,7 +58,7 @@
       <geom size="0.012 0.003 0.002" pos="0 -0.045 0" type="box" rgba="0.95 0.55 0.1 1"/>
     </body>
     <body name="unit2/drum" pos="0 0.28 0.12">
-      <inertial pos="0 0 0" mass="0.05" diaginertia="5e-05 5e-05 5e-05"/>
+      <inertial pos="0 0 0" mass="0.05" diaginertia="0.0001 0.0001 0.0001"/>
       <joint name="unit2/drum" solreflimit="0.002" solimplimit="0.9999 0.9999" solreffriction="0.002" solimpfriction="0.9999 0.9999" range="0 62.8319" frictionloss="0.03" axis="0 1 0" limited="true"/>
       <geom name="unit2/psi_disc" size="0.026 0.004" pos="0 -0.028 0" quat="0.707107 -0.707107 0 0" type="cylinder" rgba="0.95 0.55 0.1 1"/>
       <geom name="unit2/drum" size="0.045 0.016" quat="0.707107 -0.707107 0 0" type="cylinder" rgba="0.75 0.77 0.8 1"/>
@@ -68,7 +68,7 @@
       <site name="unit2/wind_marker" pos="0.045 0 0"/>
     </body>
     <body name="unit2/pulley" pos="0 0.33 0.12">
-      <inertial pos="0 0 0" mass="0.05" diaginertia="1e-05 1e-05 1e-05"/>
+      <inertial pos="0 0 0" mass="0.05" diaginertia="5e-05 5e-05 5e-05"/>
       <joint name="unit2/pulley" axis="0 1 0"/>
       <geom name="unit2/gamma_disc_out" size="0.026 0.004" pos="0 -0.016 0" quat="0.707107 -0.707107 0 0" type="cylinder" rgba="0.95 0.55 0.1 1"/>
       <geom name="unit2/pulley" size="0.03 0.008" quat="0.707107 -0.707107 0 0" type="cylinder" rgba="0.75 0.77 0.8 1"/>
@@ -90,14 +90,14 @@
   </worldbody>
 
   <equality>
-    <joint name="unit1/psi" joint1="unit1/drum" joint2="unit1/motor" active="false" solref="0.002" solimp="0.9999 0.9999"/>
+    <joint name="unit1/psi" joint1="unit1/motor" joint2="unit1/drum" active="false" solref="0.002" solimp="0.9999 0.9999"/>
     <joint name="unit1/gamma" joint1="unit1/pulley" joint2="unit1/drum" polycoef="0 -1 0 0 0" active="false" solref="0.002" solimp="0.9999 0.9999"/>
     <joint name="unit1/belt" joint1="output_axis" joint2="unit1/pulley" solref="0.002" solimp="0.9999 0.9999"/>
-    <joint name="unit2/psi" joint1="unit2/drum" joint2="unit2/motor" polycoef="0 0.00917431 0 0 0" active="false" solref="0.002" solimp="0.9999 0.9999"/>
+    <joint name="unit2/psi" joint1="unit2/motor" joint2="unit2/drum" polycoef="0 109 0 0 0" active="false" solref="0.002" solimp="0.9999 0.9999"/>
     <joint name="unit2/gamma" joint1="unit2/pulley" joint2="unit2/drum" polycoef="0 -1 0 0 0" active="false" solref="0.002" solimp="0.9999 0.9999"/>
     <joint name="unit2/belt" joint1="output_axis" joint2="unit2/pulley" solref="0.002" solimp="0.9999 0.9999"/>
-    <joint name="unit3/gear" joint1="output_axis" joint2="unit3/motor" polycoef="0 0.00917431 0 0 0" solref="0.002" solimp="0.9999 0.9999"/>
-    <joint name="output_gearbox" joint1="link" joint2="output_axis" polycoef="0 0.1 0 0 0" solref="0.002" solimp="0.9999 0.9999"/>
+    <joint name="unit3/gear" joint1="unit3/motor" joint2="output_axis" polycoef="0 109 0 0 0" solref="0.002" solimp="0.9999 0.9999"/>
+    <joint name="output_gearbox" joint1="output_axis" joint2="link" polycoef="0 10 0 0 0" solref="0.002" solimp="0.9999 0.9999"/>
   </equality>
 
   <actuator>
@@ -107,4 +107,9 @@
     <general name="unit2/spring" joint="unit2/drum" forcelimited="true" forcerange="-0.3 0" biastype="affine" gainprm="0" biasprm="0 -0.0381972"/>
     <general name="unit3/motor" joint="unit3/motor" forcelimited="true" forcerange="-0.056835 0.056835" biastype="affine" gainprm="0.0135"/>
   </actuator>
+
+  <custom>
+    <text name="design_fingerprint" data="fae38a9dd1ad"/>
+    <text name="load"><![CDATA[{"J_out": 0.38, "MgL": 15.0, "name": "pendulum", "nu_out": 0.02}]]></text>
+  </custom>
 </mujoco>

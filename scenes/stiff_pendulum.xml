@@ -27,10 +27,15 @@
   </worldbody>
 
   <equality>
-    <joint name="stiff/gear" joint1="link" joint2="stiff/motor" polycoef="0 0.00719424 0 0 0" solref="0.002" solimp="0.9999 0.9999"/>
+    <joint name="stiff/gear" joint1="stiff/motor" joint2="link" polycoef="0 139 0 0 0" solref="0.002" solimp="0.9999 0.9999"/>
   </equality>
 
   <actuator>
     <general name="stiff/motor" joint="stiff/motor" forcelimited="true" forcerange="-0.4158 0.4158" biastype="affine" gainprm="0.0385"/>
   </actuator>
+
+  <custom>
+    <text name="design_fingerprint" data="cc66494b541f"/>
+    <text name="load"><![CDATA[{"J_out": 0.38, "MgL": 15.0, "name": "pendulum", "nu_out": 0.02}]]></text>
+  </custom>
 </mujoco>

@@ -5,14 +5,18 @@ so the mass matrix is constant and diagonal and the drivetrain exists only as jo
 equalities (``q1 = c0 + c1 q2``, joint reference angles 0):
 
 * CT unit: ``motor`` (armature = rotor + gearbox inertia, damping ``nu``) --psi--> ``drum``
-  (``drum = c0 + motor / n``) --gamma--> ``pulley`` (``pulley = c0 - drum``) --belt-->
+  (``motor = c0 + n drum``) --gamma--> ``pulley`` (``pulley = c0 - drum``) --belt-->
   ``output_axis`` (``axis = pulley``). The spring is a custom actuator on the drum; the
   ratchet and the safety stop at fully unwound are the drum's lower joint limit; spring
   hysteresis is the drum's ``frictionloss``.
-* continuous unit: ``motor`` --gear--> ``output_axis`` (``axis = c0 + motor / n``).
-* ``output_axis`` --output_gearbox--> ``link`` (``link = c0 + axis / n_out``); the link has
+* continuous unit: ``motor`` --gear--> ``output_axis`` (``motor = c0 + n axis``).
+* ``output_axis`` --output_gearbox--> ``link`` (``axis = c0 + n_out link``); the link has
   inertia ``J_out`` about its hinge, damping ``nu_out`` and its centre of mass ``link_com_m``
   below the hinge with mass ``MgL / (g link_com_m)``, so gravity gives ``MgL sin(theta)``.
+
+Each gear equality has the fast side as its first joint: MuJoCo's constraint softness uses
+the sum of both joints' inverse inertias, which with the ratio on the first joint would
+over-soften a high-ratio gearbox (1e-4 rad of steady slip instead of < 1e-6).
 
 Gearbox efficiency is not in the model (MuJoCo has none): :mod:`specta_mj.cosim` applies it.
 Assumptions where the spec is silent (drum, pulley, axis inertia, constraint softness) are
@@ -21,8 +25,9 @@ the fields of :class:`ModelCfg`; ``docs/cosim.md`` explains them.
 
 from __future__ import annotations
 
+import json
 import math
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import mujoco
@@ -47,11 +52,11 @@ class ModelCfg:
 
     timestep_s: float = 1e-3
     """Simulation step [s]."""
-    drum_inertia: float = 5e-5
-    """Spring drum inertia about its axis [kg m^2] (assumed: a ~90 mm aluminium drum)."""
-    pulley_inertia: float = 1e-5
-    """Belt pulley inertia, per CT unit [kg m^2] (assumed)."""
-    axis_inertia: float = 2e-5
+    drum_inertia: float = 1e-4
+    """Spring drum inertia about its axis [kg m^2] (assumed: a 90 mm aluminium drum)."""
+    pulley_inertia: float = 5e-5
+    """Belt pulley inertia, per CT unit [kg m^2] (assumed: 60 mm, 16 mm wide, aluminium)."""
+    axis_inertia: float = 1.5e-4
     """Output axis with its pulleys [kg m^2] (assumed)."""
     link_com_m: float = 0.1
     """Distance hinge - link centre of mass [m]; the mass follows from MgL."""
@@ -152,9 +157,17 @@ def _spring_actuator(spec, unit: str, spring) -> None:
     a.forcerange = [-spring.T_spring, 0.0]
 
 
-def _base_spec(cfg: ModelCfg, model_name: str) -> mujoco.MjSpec:
+FINGERPRINT_TEXT = "design_fingerprint"
+"""Custom text element holding the fingerprint of the design a model was built from."""
+LOAD_TEXT = "load"
+"""Custom text element holding the load (J_out, nu_out, MgL) as JSON."""
+
+
+def _base_spec(cfg: ModelCfg, design, load: LoadCfg) -> mujoco.MjSpec:
     spec = mujoco.MjSpec()
-    spec.modelname = model_name
+    spec.modelname = design.name
+    spec.add_text(name=FINGERPRINT_TEXT, data=design.fingerprint())
+    spec.add_text(name=LOAD_TEXT, data=json.dumps(asdict(load), sort_keys=True))
     spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE
     spec.compiler.degree = False
     o = spec.option
@@ -287,7 +300,7 @@ def build_spec(
     cfg = cfg or ModelCfg()
     if isinstance(design, StiffDesign):
         return _build_stiff(design, load, cfg)
-    spec = _base_spec(cfg, design.name)
+    spec = _base_spec(cfg, design, load)
     z_axis, z_unit = 0.30, 0.12
     n_ct = len(design.ct_units)
     y_ct = [0.14 * (i + 1) for i in range(n_ct)]
@@ -314,24 +327,24 @@ def build_spec(
     _add_link(spec, load, cfg, (0, y_end + 0.05, z_axis))
     for unit in design.ct_units:
         u = unit.name
-        _joint_eq(spec, names.psi(u), names.drum(u), names.motor(u), 1 / unit.gearbox.n, False, cfg)
+        _joint_eq(spec, names.psi(u), names.motor(u), names.drum(u), unit.gearbox.n, False, cfg)
         _joint_eq(spec, names.gamma(u), names.pulley(u), names.drum(u), -1.0, False, cfg)
         _joint_eq(spec, names.belt(u), names.OUTPUT_AXIS, names.pulley(u), 1.0, True, cfg)
     _joint_eq(
-        spec, names.gear(cont.name), names.OUTPUT_AXIS, names.motor(cont.name),
-        1 / cont.gearbox.n, True, cfg,
+        spec, names.gear(cont.name), names.motor(cont.name), names.OUTPUT_AXIS,
+        cont.gearbox.n, True, cfg,
     )  # fmt: skip
-    _joint_eq(spec, names.OUTPUT_GEARBOX, names.LINK, names.OUTPUT_AXIS, 1 / og.n, True, cfg)
+    _joint_eq(spec, names.OUTPUT_GEARBOX, names.OUTPUT_AXIS, names.LINK, og.n, True, cfg)
     return spec
 
 
 def _build_stiff(design: StiffDesign, load: LoadCfg, cfg: ModelCfg) -> mujoco.MjSpec:
-    spec = _base_spec(cfg, design.name)
+    spec = _base_spec(cfg, design, load)
     u = names.STIFF_UNIT
     _add_motor_body(spec, u, design, (0, -0.1, 0.3), cfg)
     _motor_actuator(spec, u, design.motor)
     _add_link(spec, load, cfg, (0, 0.05, 0.3))
-    _joint_eq(spec, names.gear(u), names.LINK, names.motor(u), 1 / design.gearbox.n, True, cfg)
+    _joint_eq(spec, names.gear(u), names.motor(u), names.LINK, design.gearbox.n, True, cfg)
     return spec
 
 
@@ -353,6 +366,15 @@ def build_model(
 ) -> mujoco.MjModel:
     """Compiled model of :func:`build_spec` (see there)."""
     return build_spec(design, load, cfg).compile()
+
+
+def model_text(model: mujoco.MjModel, name: str) -> str | None:
+    """The custom text element ``name`` of a model (None if absent)."""
+    i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TEXT, name)
+    if i < 0:
+        return None
+    adr, size = int(model.text_adr[i]), int(model.text_size[i])
+    return bytes(model.text_data[adr : adr + size]).rstrip(b"\x00").decode()
 
 
 def load_model_xml(path: str | Path) -> mujoco.MjModel:

@@ -6,7 +6,7 @@ address model elements through these functions, so a name is spelled in one plac
 Per CT unit ``u`` (e.g. ``unit1``)::
 
     joints      u/motor  u/drum  u/pulley
-    equalities  u/psi    (drum   = offset + motor / n        input clutch)
+    equalities  u/psi    (motor  = offset + n drum           input clutch)
                 u/gamma  (pulley = offset - drum             output clutch)
                 u/belt   (axis   = pulley                    1:1 belt, always engaged)
     actuators   u/motor  (motor current, N m = k_t I)   u/spring (constant-torque spring)
@@ -15,10 +15,10 @@ Per CT unit ``u`` (e.g. ``unit1``)::
 The ratchet ``lambda`` of unit ``u`` is the lower limit of joint ``u/drum`` (one-way).
 
 Continuous unit ``c``: joint, body and actuator ``c/motor``; equality ``c/gear``
-(axis = offset + motor / n). Shared: joints ``output_axis`` and ``link``, equality
-``output_gearbox`` (link = offset + axis / n_out), bodies of the same names. The stiff
+(motor = offset + n axis). Shared: joints ``output_axis`` and ``link``, equality
+``output_gearbox`` (axis = offset + n_out link), bodies of the same names. The stiff
 model has ``stiff/motor`` (joint, body, actuator), ``link`` and equality ``stiff/gear``
-(link = offset + motor / n).
+(motor = offset + n link).
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ OUTPUT_AXIS = "output_axis"
 LINK = "link"
 """Joint and body of the pendulum link (angle 0 hanging down)."""
 OUTPUT_GEARBOX = "output_gearbox"
-"""Equality of the output gearbox: ``link = offset + output_axis / n_out``."""
+"""Equality of the output gearbox: ``output_axis = offset + n_out link``."""
 STIFF_UNIT = "stiff"
 """Unit name of the stiff actuator's motor."""
 SPRING_MARKER = "wind_marker"
