@@ -23,7 +23,7 @@ from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Any
 
-from specta_mj.exceptions import SpectaError
+from specta_mj.exceptions import SpectaError, TaskBeyondLimitsError
 from specta_mj.stiff import stiff_baseline
 from specta_mj.study.plan import PointSpec
 
@@ -55,6 +55,7 @@ def _solver(spec: PointSpec):
         cache.move_to_end(ck)
         return cache[ck]
     solver = OcpSolver(spec.design, SolveOptions(**spec.options))
+    solver.stiff_design = spec.stiff  # the Solution's own stiff ledger uses the same twin
     cache[ck] = solver
     while len(cache) > SOLVER_CACHE_SIZE:
         cache.popitem(last=False)
@@ -142,6 +143,8 @@ def run_point(spec: PointSpec) -> PointOutcome:
                 from specta_mj.study.rollout import rollout_columns
 
                 rec.update(rollout_columns(sol))
+    except TaskBeyondLimitsError as e:
+        rec["status"], rec["message"] = "beyond_limits", str(e)
     except Exception as e:  # a point must never stop the sweep; the reason is stored
         rec["status"], rec["message"] = "error", _reason(e)
     _gains(rec)
