@@ -367,11 +367,20 @@ def _copy_model(model: mujoco.MjModel) -> mujoco.MjModel:
     return copy.deepcopy(model)
 
 
+_BAD_WARNINGS = {
+    mujoco.mjtWarning.mjWARN_BADQACC: "the accelerations",
+    mujoco.mjtWarning.mjWARN_BADQVEL: "the velocities",
+    mujoco.mjtWarning.mjWARN_BADQPOS: "the positions",
+    mujoco.mjtWarning.mjWARN_BADCTRL: "the controls",
+}
+
+
 def _diverged(model, data, tol: float) -> str:
     if not (np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))):
         return "NaN in the state"
-    if data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
-        return "MuJoCo reported a bad acceleration"
+    for w, what in _BAD_WARNINGS.items():
+        if data.warning[w].number > 0:
+            return f"MuJoCo found NaN, Inf or a huge value in {what}"
     act = np.flatnonzero(data.eq_active)
     if act.size:
         j1, j2 = model.eq_obj1id[act], model.eq_obj2id[act]
