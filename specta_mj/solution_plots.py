@@ -6,9 +6,8 @@ written atomically. Each figure builder returns the :class:`~matplotlib.figure.F
 callers (and tests) can inspect what is drawn; :func:`write_solution_plots` writes them all.
 
 Angles and speeds are shown on each unit's gearbox output side (motor value / ``n``), where a
-CT unit meets its spring drum and the continuous unit meets the output axis. The spring
-torque on the axis is recomputed from the wind angle with :func:`specta_mj.physics.
-spring_torque` and the solve options (hysteresis, rising region), never re-derived here.
+CT unit meets its spring drum and the continuous unit meets the output axis. A CT unit's
+``torque_N_m`` is its spring torque; what reaches the output axis is ``gamma`` times it.
 """
 
 from __future__ import annotations
@@ -20,7 +19,6 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from specta_mj import physics as ph
 from specta_mj.exceptions import ConfigError
 from specta_mj.fileio import write_bytes_atomic
 from specta_mj.parts import TURN
@@ -53,19 +51,9 @@ def _title(u: UnitSolution) -> str:
 
 
 def spring_axis_torque(sol: Solution, u: UnitSolution) -> np.ndarray:
-    """Torque CT unit ``u``'s spring puts on the output axis, per interval [N m].
-
-    ``gamma * T_i`` with ``T_i`` from the interval-mean wind angle and the wind rate.
-    """
-    spring = _cfg(sol, u).spring
-    wind = u.spring_wind_rad
-    rate = np.diff(wind) / np.diff(sol.t)
-    h = sol.options.get("hysteresis")
-    h = spring.hysteresis if h is None else h
-    T = ph.spring_torque(
-        spring, 0.5 * (wind[1:] + wind[:-1]), rate, h, bool(sol.options.get("rising_region"))
-    )
-    return interval_locks(sol, u.schedule)[:, 2] * T
+    """Torque CT unit ``u``'s spring puts on the output axis, ``gamma * T_i``, per interval
+    [N m] (``torque_N_m`` of a CT unit is its spring torque ``T_i``)."""
+    return interval_locks(sol, u.schedule)[:, 2] * u.torque_N_m
 
 
 def interval_locks(sol: Solution, schedule: str) -> np.ndarray:
@@ -110,14 +98,17 @@ def speeds_figure(sol: Solution) -> Figure:
 
 
 def torques_figure(sol: Solution) -> Figure:
-    """Per unit the torque at its gearbox output and, for CT units, the spring's torque on
-    the output axis; last panel the axis torque of all units together [N m]."""
+    """Per CT unit its spring torque and the part of it on the output axis (``gamma T_i``),
+    for the continuous unit its gearbox-output torque; last panel the axis torque of all
+    units together [N m]."""
     fig, axes = _figure(len(sol.units) + 1)
     for ax, u in zip(axes[:-1], sol.units, strict=True):
         cfg = _cfg(sol, u)
-        ax.stairs(u.torque_N_m, sol.t, label="gearbox output", baseline=None)
-        if u.spring_wind_rad is not None:
-            ax.stairs(spring_axis_torque(sol, u), sol.t, label="spring on axis", baseline=None)
+        if u.kind == "ct":
+            ax.stairs(u.torque_N_m, sol.t, label="spring T_i", baseline=None)
+            ax.stairs(spring_axis_torque(sol, u), sol.t, label="on the axis", baseline=None)
+        else:
+            ax.stairs(u.torque_N_m, sol.t, label="gearbox output", baseline=None)
         if np.isfinite(cfg.gearbox.T_max):
             for sign in (-1, 1):
                 ax.axhline(sign * cfg.gearbox.T_max, color="grey", ls="--", lw=0.8)

@@ -42,9 +42,10 @@ def solve_summary(sol: Solution) -> dict:
     Keys: ``status``, ``solve_time_s``, ``nlp_count``, ``specta`` (``energy_J``,
     ``energy_no_regen_J``, ``joule_J``, ``friction_J``, ``gearing_J`` (units plus output
     gearbox), ``output_gearbox_J``, ``units``: one row per unit, CT units first), ``stiff``
-    (``energy_J``, ``energy_no_regen_J``, ``joule_J``, ``friction_J``, ``gearing_J``). All
-    energies in J. For a status other than ``optimal``: ``status``, ``reason``,
-    ``solve_time_s``, ``nlp_count`` only.
+    (``energy_J``, ``energy_no_regen_J``, ``joule_J``, ``friction_J``, ``gearing_J``,
+    ``violations``: the data-sheet bounds the stiff actuator exceeds on this task, empty when
+    its figures are fair). All energies in J. For a status other than ``optimal``:
+    ``status``, ``reason``, ``solve_time_s``, ``nlp_count`` only.
     """
     head = {"status": sol.status, "solve_time_s": float(sol.solve_time_s)}
     if not sol.ok:
@@ -62,6 +63,7 @@ def solve_summary(sol: Solution) -> dict:
     }
     stiff = _unit_row(sol.stiff, sol.stiff.get("name", "stiff"), "")
     del stiff["name"], stiff["schedule"]
+    stiff["violations"] = list(sol.stiff.get("violations", []))
     return {**head, "nlp_count": sol.nlp_count, "specta": specta, "stiff": stiff}
 
 
@@ -114,6 +116,8 @@ def format_table(sol: Solution) -> str:
     lines.append(_row("SPECTA total", totals))
     stiff_vals = (st["energy_J"], st["joule_J"], st["friction_J"], st["gearing_J"])
     lines.append(_row("stiff", stiff_vals, sol.stiff.get("name", "")))
+    for violation in st["violations"]:
+        lines.append(f"  stiff exceeds its data sheet: {violation}")
     lines += [
         "",
         f"gain (stiff - SPECTA)   {_gain(st['energy_J'], sp['energy_J'])}",

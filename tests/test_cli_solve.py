@@ -37,14 +37,14 @@ class FakeSolver:
         self.result = result
         self.calls: list[tuple] = []
 
-    def __call__(self, design, task, options):
-        self.calls.append((design, task, options))
+    def __call__(self, design, task, options, stiff_design=None):
+        self.calls.append((design, task, options, stiff_design))
         os.write(1, b"This is Ipopt version 3.14.x (solver chatter on file descriptor 1)\n")
         print("python-level solver chatter")
         if self.result == "optimal":
-            return fixture_solution(design, task)
+            return fixture_solution(design, task, stiff=stiff_design)
         if self.result == "nan":
-            sol = fixture_solution(design, task)
+            sol = fixture_solution(design, task, stiff=stiff_design)
             sol.totals["energy_J"] = math.nan
             return sol
         return Solution(
@@ -103,12 +103,13 @@ def test_arguments_reach_the_solver(fake, tmp_path):
         "--no-recuperation", "--method", "bonmin", "--design", "scenes/reference.toml",
     ])  # fmt: skip
     assert rc == 0
-    design, task, opts = fake.calls[-1]
+    design, task, opts, stiff = fake.calls[-1]
     assert design == load_design("scenes/reference.toml")
     assert (task.theta_level_deg, task.dtheta_deg, task.load.MgL) == (120.0, 20.0, 12.0)
     assert (opts.N1, opts.N2, opts.hysteresis, opts.eta_out) == (100, 4, 0.1, 0.8)
     assert opts.units == ("unit1",)
     assert opts.rising_region and not opts.recuperation and opts.method == "bonmin"
+    assert stiff == catalog.STIFF_REFERENCE
     main(["solve", "--units", "none"])
     assert fake.calls[-1][2].units == ()
     main(["solve"])
@@ -127,11 +128,12 @@ def test_out_file_round_trips(fake, tmp_path, capfd):
     assert not list(out.parent.glob(".*.tmp"))
 
 
-def test_stiff_design_option_recomputes_the_stiff_ledger(fake, tmp_path, capfd):
+def test_stiff_design_option_reaches_the_solver(fake, tmp_path, capfd):
     toml = tmp_path / "stiff.toml"
     toml.write_text('kind = "stiff"\nmotor = "RE50"\ngearbox = { base = "GP62A", eta = 0.8 }\n')
     assert main(["solve", "--json", "--stiff-design", str(toml)]) == 0
     st = json.loads(capfd.readouterr().out)["stiff"]
+    assert fake.calls[-1][3] == load_design(toml)
     sol = fixture_solution()
     ref = stiff_baseline(load_design(toml), sol.task.profile(sol.t)).energy
     assert st["energy_J"] == pytest.approx(ref.energy_J, rel=1e-12)

@@ -12,7 +12,7 @@ import numpy as np
 
 from specta_mj import catalog
 from specta_mj import physics as ph
-from specta_mj.design import SpectaDesign
+from specta_mj.design import SpectaDesign, StiffDesign
 from specta_mj.energy import UnitEnergy
 from specta_mj.solution import Solution, UnitSolution
 from specta_mj.stiff import stiff_baseline
@@ -23,7 +23,9 @@ def _mid(x: np.ndarray) -> np.ndarray:
     return 0.5 * (x[1:] + x[:-1])
 
 
-def _idle_ct(name: str, n1: int, n2: int, wind_rad: np.ndarray, letter: str) -> UnitSolution:
+def _idle_ct(
+    name: str, n1: int, n2: int, wind_rad: np.ndarray, letter: str, T_spring: float
+) -> UnitSolution:
     zeros = np.zeros(n1)
     held = np.zeros(n1 - 1)
     energy = UnitEnergy(
@@ -32,7 +34,7 @@ def _idle_ct(name: str, n1: int, n2: int, wind_rad: np.ndarray, letter: str) -> 
     )  # fmt: skip
     return UnitSolution(
         name=name, kind="ct", current_A=held, voltage_V=held, motor_speed_rad_s=zeros,
-        motor_angle_rad=zeros, torque_N_m=held, energy=energy.as_dict(),
+        motor_angle_rad=zeros, torque_N_m=np.full(n1 - 1, T_spring), energy=energy.as_dict(),
         schedule=letter * n2, spring_wind_rad=wind_rad,
     )  # fmt: skip
 
@@ -43,6 +45,7 @@ def fixture_solution(
     n1: int = 251,
     n2: int = 8,
     wind0_rad: float = 30.0,
+    stiff: StiffDesign | None = None,
 ) -> Solution:
     """Solution with CT unit 1 connected throughout, the other CT units locked."""
     task = task or TaskCfg()
@@ -61,9 +64,10 @@ def fixture_solution(
         if i == 0:
             T_spring = ph.spring_torque(u.spring, wind0_rad, 0.0, rising_region=False)
             wind = wind0_rad - og.n * prof.theta
-            units.append(_idle_ct(u.name, n1, n2, wind, "D"))
+            units.append(_idle_ct(u.name, n1, n2, wind, "D", T_spring))
         else:
-            units.append(_idle_ct(u.name, n1, n2, np.full(n1, u.spring.rising_rad), "L"))
+            wind = np.full(n1, u.spring.rising_rad)
+            units.append(_idle_ct(u.name, n1, n2, wind, "L", u.spring.T_spring))
 
     # Continuous unit, per interval as the solution format holds it: current constant over
     # the interval (zero-order hold), speeds at the interval mean, acceleration constant.
@@ -123,7 +127,8 @@ def fixture_solution(
         "link_work_J": link_J,
         "balance_residual_J": residual,
     }
-    stiff = stiff_baseline(catalog.STIFF_REFERENCE, prof).energy.as_dict()
+    stiff_res = stiff_baseline(stiff or catalog.STIFF_REFERENCE, prof)
+    stiff_dict = {**stiff_res.energy.as_dict(), "violations": list(stiff_res.violations)}
     return Solution(
         status="optimal",
         message="fixture: unit 1 connected, other CT units locked",
@@ -141,7 +146,7 @@ def fixture_solution(
         units=units,
         output_gearbox={"gearing_J": out_J, "axis_torque_N_m": T_ax_bar},
         totals=totals,
-        stiff=stiff,
+        stiff=stiff_dict,
         solve_time_s=0.0,
         nlp_count=0,
     )

@@ -57,7 +57,9 @@ def test_summary_stiff_is_the_inverse_dynamics_ledger(sol):
     assert st["joule_J"] + st["friction_J"] + st["gearing_J"] == pytest.approx(
         ref.losses_J, rel=1e-12
     )
-    assert set(st) == {"energy_J", "energy_no_regen_J", "joule_J", "friction_J", "gearing_J"}
+    keys = {"energy_J", "energy_no_regen_J", "joule_J", "friction_J", "gearing_J", "violations"}
+    assert set(st) == keys
+    assert st["violations"] == []  # RE 50 + GP 62 A handles (70, 10, 15) within its data sheet
 
 
 def test_table_rows_match_summary(sol):

@@ -207,22 +207,12 @@ def _finite_or_failed(sol: Solution) -> Solution:
     s = solve_summary(sol)
     figures = [v for v in s["specta"].values() if isinstance(v, float)]
     figures += [v for u in s["specta"]["units"] for v in u.values() if isinstance(v, float)]
-    figures += list(s["stiff"].values())
+    figures += [v for v in s["stiff"].values() if isinstance(v, float)]
     if all(math.isfinite(x) for x in figures):
         return sol
     sol.status = "failed"
     sol.message = f"solver returned non-finite energies (was: {sol.message})"
     return sol
-
-
-def _restiff(sol: Solution, stiff: StiffDesign) -> None:
-    """Recompute the stiff ledger for a stiff design other than the catalog's reference."""
-    from specta_mj.stiff import stiff_baseline
-
-    res = stiff_baseline(stiff, sol.task.profile(sol.t))
-    for violation in res.violations:
-        sys.stderr.write(f"specta: warning: stiff design {stiff.name}: {violation}\n")
-    sol.stiff = res.energy.as_dict()
 
 
 def run(args: argparse.Namespace) -> int:
@@ -248,9 +238,7 @@ def run(args: argparse.Namespace) -> int:
     )
     _check_paths(args)
     with solver_output(args.verbose):
-        sol = solve(design, task, options)
-    if sol.ok and stiff.fingerprint() != catalog.STIFF_REFERENCE.fingerprint():
-        _restiff(sol, stiff)
+        sol = solve(design, task, options, stiff_design=stiff)
     sol = _finite_or_failed(sol)
 
     if args.json:
