@@ -303,7 +303,7 @@ def rollout(
         return int(np.sum(changed))
 
     qfc, qv, qa, ctrl = data.qfrc_constraint, data.qvel, data.qfrc_applied, data.ctrl
-    qpos = data.qpos
+    af = data.actuator_force
     Q[0], V[0] = data.qpos, data.qvel
     next_sw = 0
     if len(switch_steps) == 0 or switch_steps[0] != 0:
@@ -336,9 +336,8 @@ def rollout(
             T = c * qfc[src]
             qa[app] = T * (kf if T * qv[app] >= 0.0 else kb)
         step(model, data)
-        Q[k + 1] = qpos
         V[k + 1] = qv
-        F[k] = data.actuator_force
+        F[k] = af
         CON[k] = qfc
         EFC[k, :n_rows] = data.efc_force[:n_rows]
         if verify:
@@ -351,9 +350,14 @@ def rollout(
                 message = f"diverged at t = {(k + 1) * dt:.3f} s: {reason}"
                 break
     wall = time.perf_counter() - wall0
+    # Hinge positions integrate as q += dt v (semi-implicit Euler): rebuild them from the
+    # logged speeds in the same order instead of copying qpos every step.
+    Q[: k_end + 1] = np.cumsum(np.vstack([Q[:1], V[1 : k_end + 1] * dt]), axis=0)
+    qpos_err = float(np.max(np.abs(Q[k_end] - data.qpos))) if status == "completed" else 0.0
     APP = _efficiency_torques(gbs, CON, V, con_init, nv)
     tr = _trace(dt, Q, V, F, APP, CON, EFC, seg_rows, fric_dofs, k_end, neq, nv)
     led = compute_ledger(tr, ix)
+    led["qpos_rebuild_err_rad"] = qpos_err
     return _finish(
         sol, design, model, cfg, plan, ix, tr, led, seg_rows, lock_hist, switches, status,
         message, wall, keep_trace, controller.name,
@@ -513,6 +517,7 @@ def _finish(sol, design, model, cfg, plan, ix, tr, led, seg_rows, lock_hist, swi
         "tracking_max_deg": float(np.max(np.abs(err_deg))),
         "ledger_residual_J": led["residual_J"],
         "ledger_residual_rel": led["residual_rel"],
+        "qpos_rebuild_err_rad": led["qpos_rebuild_err_rad"],
         "switches": switches,
         "max_steady_slip_rad": max(slip.values(), default=0.0),
         "steady_slip_rad": slip,
