@@ -34,7 +34,7 @@ def test_failing_point_is_stored_with_reason_and_counted(capsys, tmp_path):
     assert main([*argv, *FAST, "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "2 points, 0 already stored, 2 computed (1 failed)" in out
-    assert "1 ok, 1 failed in total" in out
+    assert "1 ok, 1 failed in total (1 beyond_limits)" in out
     df = load_results(tmp_path).set_index("MgL")
     assert df.loc[15, "status"] == "optimal"
     assert df.loc[60, "status"] == "beyond_limits"

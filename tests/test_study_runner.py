@@ -61,6 +61,7 @@ def test_local_pool_stores_every_point_and_failures_with_reasons(tmp_path):
     assert (s.planned, s.computed, s.skipped) == (15, 15, 0)
     assert (s.failed_now, s.failed_total) == (6, 6)
     assert "15 points, 0 already stored, 15 computed (6 failed)" in s.line()
+    assert s.line().endswith("9 ok, 6 failed in total (3 error, 3 infeasible)")
     df = load_results(tmp_path)
     assert len(df) == 15 and df["key"].is_unique
     bad = df[df.theta_level_deg == 30]

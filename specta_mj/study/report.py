@@ -75,13 +75,20 @@ def _gain_summary(study: Study, h) -> str:
 
 
 def _why(r, units: list[str]) -> str:
-    """Which loss decides the comparison: the kind whose total changes most."""
+    """The loss that decides the comparison: the one differing most, stiff minus SPECTA."""
     deltas = {}
     for kind in LOSS_KINDS:
         specta = sum(float(r.get(f"{u}.{kind}", 0.0) or 0.0) for u in units)
-        deltas[kind] = float(r[f"stiff_{kind}"]) - specta
+        deltas[kind.removesuffix("_J")] = float(r[f"stiff_{kind}"]) - specta
+    for col, name in (
+        ("specta_output_gearbox_J", "output gearbox"),
+        ("specta_hysteresis_J", "spring hysteresis"),
+    ):
+        val = r.get(col)
+        if val is not None and val == val:
+            deltas[name] = -float(val)  # the stiff twin has neither
     kind = max(deltas, key=lambda k: abs(deltas[k]))
-    return f"{kind.removesuffix('_J')} ({'+' if deltas[kind] >= 0 else ''}{_f(deltas[kind])} J)"
+    return f"{kind} ({'+' if deltas[kind] >= 0 else ''}{_f(deltas[kind])} J)"
 
 
 def _working_section(study: Study, points) -> list[str]:
@@ -97,7 +104,7 @@ def _working_section(study: Study, points) -> list[str]:
         "gain [%]",
         "recruited",
         "schedules",
-        "largest loss change",
+        "deciding loss, stiff - SPECTA",
     ]
     rows, loss_rows = [], []
     for th, dth in working_points(study, points):

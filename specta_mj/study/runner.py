@@ -19,7 +19,7 @@ import time
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from specta_mj.exceptions import ConfigError
 from specta_mj.study.plan import PointSpec
@@ -47,6 +47,8 @@ class SweepSummary:
     """Failed points stored in the folder for this grid."""
     elapsed_s: float
     """Wall time of this run [s]."""
+    failures: dict = field(default_factory=dict)
+    """Status -> count over the stored failed points of this grid."""
 
     def line(self) -> str:
         """One-line human summary."""
@@ -55,6 +57,11 @@ class SweepSummary:
             f"sweep: {self.planned} points, {self.skipped} already stored, {self.computed} "
             f"computed ({self.failed_now} failed) in {self.elapsed_s:.1f} s ({per:.2f} s/point); "
             f"{self.planned - self.failed_total} ok, {self.failed_total} failed in total"
+            + (
+                " (" + ", ".join(f"{n} {s}" for s, n in sorted(self.failures.items())) + ")"
+                if self.failures
+                else ""
+            )
         )
 
 
@@ -223,6 +230,10 @@ def run_sweep(
                 on_outcome(out)
     finally:
         bar.close()
+    failures: dict[str, int] = {}
+    for key, status in store.done().items():
+        if key in wanted and status != OK_STATUS:
+            failures[status] = failures.get(status, 0) + 1
     return SweepSummary(
         planned=len(points),
         skipped=len(keep),
@@ -230,4 +241,5 @@ def run_sweep(
         failed_now=failed_now,
         failed_total=failed_before + failed_now,
         elapsed_s=time.perf_counter() - t0,
+        failures=failures,
     )
