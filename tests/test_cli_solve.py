@@ -43,6 +43,8 @@ class FakeSolver:
         print("python-level solver chatter")
         if self.result == "optimal":
             return fixture_solution(design, task, stiff=stiff_design)
+        if self.result == "crash":
+            raise RuntimeError("Error in Function::call for 'solver' [IpoptInterface]\nmore")
         if self.result == "nan":
             sol = fixture_solution(design, task, stiff=stiff_design)
             sol.totals["energy_J"] = math.nan
@@ -171,6 +173,22 @@ def test_non_finite_result_is_a_failure(monkeypatch, capfd):
     obj = json.loads(capfd.readouterr().out)
     assert obj["status"] == "failed" and "non-finite" in obj["reason"]
     assert "specta" not in obj
+
+
+def test_solver_crash_is_a_failure_not_a_traceback(monkeypatch, capfd):
+    monkeypatch.setattr(ocp, "solve", FakeSolver("crash"), raising=False)
+    assert main(["solve", "--json"]) == 1
+    out, err = capfd.readouterr()
+    assert json.loads(out) == {
+        "status": "failed",
+        "solve_time_s": 0.0,
+        "reason": "solver crashed: RuntimeError: Error in Function::call for 'solver' "
+        "[IpoptInterface]",
+        "nlp_count": 0,
+    }
+    assert "Traceback" not in err
+    assert main(["solve", "--verbose"]) == 1
+    assert "Traceback" in capfd.readouterr().err
 
 
 def _toml(tmp_path: Path, text: str) -> str:

@@ -7,7 +7,9 @@ that look like a result), 2 bad input (one line naming the field, the value and 
 allowed).
 
 Solver chatter (IPOPT, bonmin) never reaches stdout: it is discarded, or sent to stderr with
-``--verbose``. A failed solve writes neither ``--out`` nor ``--plot``, so an existing
+``--verbose``. An exception escaping the solver (other than a SpectaError, which is bad input)
+is reported as status ``failed`` with its one-line reason (traceback on stderr with
+``--verbose``). A failed solve writes neither ``--out`` nor ``--plot``, so an existing
 solution file is kept as it was (our choice: a failed result must not replace a good one).
 """
 
@@ -20,13 +22,14 @@ import json
 import math
 import os
 import sys
+import traceback
 from collections.abc import Iterator
 from pathlib import Path
 
 from specta_mj import catalog
 from specta_mj.design import SpectaDesign, StiffDesign
 from specta_mj.design_io import load_design
-from specta_mj.exceptions import ConfigError, UnknownNameError
+from specta_mj.exceptions import ConfigError, SpectaError, UnknownNameError
 from specta_mj.parts import LoadCfg
 from specta_mj.solution import Solution, save_solution
 from specta_mj.table import format_table, solve_summary
@@ -237,8 +240,21 @@ def run(args: argparse.Namespace) -> int:
         method=args.method,
     )
     _check_paths(args)
-    with solver_output(args.verbose):
-        sol = solve(design, task, options, stiff_design=stiff)
+    try:
+        with solver_output(args.verbose):
+            sol = solve(design, task, options, stiff_design=stiff)
+    except SpectaError:
+        raise
+    except Exception as e:  # a crash inside the solver is a failed solve, not a traceback
+        if args.verbose:
+            traceback.print_exc()
+        sol = Solution(
+            status="failed",
+            message=f"solver crashed: {type(e).__name__}: {e}".splitlines()[0],
+            design=design,
+            task=task,
+            options=options.as_dict(),
+        )
     sol = _finite_or_failed(sol)
 
     if args.json:
