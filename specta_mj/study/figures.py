@@ -86,8 +86,11 @@ def mark_cells(ax, grid: MapGrid) -> None:
     ax.set_ylabel("dtheta [deg]")
 
 
-def _legend_marks(fig) -> None:
-    fig.text(0.01, 0.005, "hatched: not computed   red x: failed", fontsize=8, color="0.3")
+def _marks_note(*grids: MapGrid) -> str:
+    """Legend of the cell marks, only when some cell is marked."""
+    if any(g.missing.any() for g in grids) or any(g.failed.any() for g in grids):
+        return "\n(hatched: not computed; red x: SPECTA failed)"
+    return ""
 
 
 def energy_maps(study: Study, out: Path, no_regen: bool = False) -> list[Path]:
@@ -106,8 +109,9 @@ def energy_maps(study: Study, out: Path, no_regen: bool = False) -> list[Path]:
         axs[0].set_title("SPECTA")
         axs[1].set_title("stiff equivalent")
         axs[2].set_title("gain (SPECTA better where > 0)")
-        fig.suptitle(f"electrical energy, hysteresis {h:g}, {_fixed_text(fixed)}")
-        _legend_marks(fig)
+        fig.suptitle(
+            f"electrical energy, hysteresis {h:g}, {_fixed_text(fixed)}{_marks_note(s, g)}"
+        )
         paths += _save(fig, out, f"energy_map_h{_h_tag(h)}{'_noregen' if no_regen else ''}")
     return paths
 
@@ -135,8 +139,7 @@ def hysteresis_maps(study: Study, out: Path) -> list[Path]:
         )
         fig, ax = plt.subplots(figsize=(6.5, 4.2), constrained_layout=True)
         draw_map(ax, diff, f"E(h={hs[0]:g}) - E(h={h:g}) [J]", cmap="RdBu", zero_contour=True)
-        ax.set_title(f"SPECTA: ideal minus {100 * h:g} % hysteresis springs")
-        _legend_marks(fig)
+        ax.set_title(f"SPECTA: ideal minus {100 * h:g} % hysteresis springs{_marks_note(diff)}")
         paths += _save(fig, out, f"hysteresis_diff_h{_h_tag(h)}")
     return paths
 
@@ -183,8 +186,7 @@ def recruited_maps(study: Study, out: Path) -> list[Path]:
             loc="upper left",
             bbox_to_anchor=(1.01, 1),
         )
-        ax.set_title(f"recruited CT units, hysteresis {h:g}")
-        _legend_marks(fig)
+        ax.set_title(f"recruited CT units, hysteresis {h:g}{_marks_note(grid)}")
         paths += _save(fig, out, f"recruited_h{_h_tag(h)}")
     return paths
 
