@@ -1,0 +1,130 @@
+"""Viewer playback rate: frames per second the server produces and the browser receives.
+
+    python benchmarks/bench_viewer.py [ROLLOUT_LOG.npz] [--seconds 6] [--no-browser]
+
+Without a log, a synthetic log of the reference design and task (50 s, 2001 frames, the
+shapes of a real rollout) is used. Printed:
+
+* ``scene_update_ms``: server time to push one frame (bodies, locks, wind, status panel),
+  median over all frames of the log, charts excluded; ``capacity_fps`` = 1000 / that.
+* ``chart_cursor_ms``: time to move the four chart cursors (done at 10 Hz while playing).
+* ``played_fps``: distinct frames the server pushed per second while playing at 10x (so
+  every render tick has a new frame) for ``--seconds``, with a headless chromium connected;
+  ``browser_fps``: distinct frames the page displayed per second meanwhile (the time
+  display, sent in the same batch as the body poses, polled on every animation frame);
+  ``browser_raf_fps``: the page's animation-frame rate (software WebGL bounds it here).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import viser
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+from specta_mj.viewer.playback import Playback  # noqa: E402
+from specta_mj.viewer.scene import SpectaScene  # noqa: E402
+from specta_mj.viewer.source import open_source  # noqa: E402
+
+CHROMIUM_ARGS = [
+    "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+    "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-quic",
+    "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+]  # fmt: skip
+
+
+def _load(path: str | None):
+    if path:
+        return open_source(path)
+    import tempfile
+
+    from test_viewer_fixtures import reference_log
+
+    from specta_mj.rollout_log import save_rollout_log
+
+    tmp = Path(tempfile.mkdtemp()) / "synthetic_reference.npz"
+    save_rollout_log(reference_log(T=2001), tmp)
+    return open_source(tmp)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("log", nargs="?")
+    ap.add_argument("--seconds", type=float, default=6.0)
+    ap.add_argument("--no-browser", action="store_true")
+    ap.add_argument("--width", type=int, default=1100)
+    ap.add_argument("--height", type=int, default=700)
+    args = ap.parse_args()
+    model, rec = _load(args.log)
+    server = viser.ViserServer(port=0, verbose=False)
+    scene = SpectaScene(server, model, rec.ct_names, rec.spring_full_rad)
+    pb = Playback(server, scene, rec)
+    times = []
+    for k in range(rec.n_frames):
+        t0 = time.perf_counter()
+        pb.show(k)
+        times.append(time.perf_counter() - t0)
+    upd = 1e3 * float(np.median(times))
+    t0 = time.perf_counter()
+    for k in range(50):
+        pb.charts.set_cursor(float(rec.time_s[(k * 37) % rec.n_frames]))
+    chart = 1e3 * (time.perf_counter() - t0) / 50
+    print(f"frames_in_log {rec.n_frames}  duration_s {rec.duration_s:.1f}")
+    print(f"scene_update_ms {upd:.3f}  capacity_fps {1e3 / upd:.0f}")
+    print(f"chart_cursor_ms {chart:.3f}")
+    if args.no_browser:
+        server.stop()
+        return
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
+        page = browser.new_page(viewport={"width": args.width, "height": args.height})
+        page.goto(f"http://127.0.0.1:{server.get_port()}/")
+        page.wait_for_selector("#specta-time", timeout=30_000)
+        time.sleep(2.0)
+        page.evaluate(
+            """() => { window.__specta_updates = 0; window.__specta_raf = 0; let last = '';
+              const poll = () => {
+                const el = document.querySelector('#specta-time');
+                const txt = el ? el.innerText : '';
+                if (txt !== last) { window.__specta_updates += 1; last = txt; }
+                window.__specta_raf += 1;
+                requestAnimationFrame(poll); };
+              requestAnimationFrame(poll); }"""
+        )
+        shown = []
+        orig_show = pb.show
+
+        def counting_show(frame, force=False):
+            if frame != pb.frame:
+                shown.append(time.perf_counter())
+            orig_show(frame, force)
+
+        pb.show = counting_show
+        pb.seek(float(rec.time_s[0]))
+        pb.speed = 10.0
+        pb.set_playing(True)
+        loop = threading.Thread(target=pb.run, daemon=True)
+        t_start = time.perf_counter()
+        loop.start()
+        time.sleep(args.seconds)
+        pb.stop()
+        loop.join()
+        elapsed = time.perf_counter() - t_start
+        n_dom, n_raf = page.evaluate("() => [window.__specta_updates, window.__specta_raf]")
+        browser.close()
+    print(f"played_fps {len(shown) / elapsed:.1f}  (playing at 10x, browser connected)")
+    print(f"browser_fps {n_dom / elapsed:.1f}  (distinct frames seen by the page per second)")
+    print(f"browser_raf_fps {n_raf / elapsed:.1f}  (the page's own animation-frame rate)")
+    server.stop()
+
+
+if __name__ == "__main__":
+    main()
