@@ -295,6 +295,17 @@ def test_bad_output_paths_refused_before_solving(fake, capfd, tmp_path):
     assert fake.calls == []
 
 
+def test_unwritable_out_prints_no_result(fake, capfd, tmp_path):
+    blocker = tmp_path / "not-a-folder"
+    blocker.write_text("x")
+    target = blocker / "sol.json"
+    assert main(["solve", "--json", "--out", str(target)]) == 2
+    out, err = capfd.readouterr()
+    assert out == ""  # the file could not be written: no result is printed
+    allowed = "allowed a writable file path (File exists)"
+    assert err.endswith(f"\nspecta: error: --out = {str(target)!r} is invalid: {allowed}\n")
+
+
 @pytest.mark.parametrize(
     ("argv", "message"),
     [

@@ -218,9 +218,49 @@ def _finite_or_failed(sol: Solution) -> Solution:
     return sol
 
 
+def _solve(design, stiff, task, options, verbose: bool) -> Solution:
+    """Run the OCP with stdout protected; a crash is returned as status ``failed``."""
+    from specta_mj.ocp import solve
+
+    try:
+        with solver_output(verbose):
+            sol = solve(design, task, options, stiff_design=stiff)
+    except SpectaError:
+        raise
+    except Exception as e:  # a crash inside the solver is a failed solve, not a traceback
+        if verbose:
+            traceback.print_exc()
+        sol = Solution(
+            status="failed",
+            message=f"solver crashed: {type(e).__name__}: {e}".splitlines()[0],
+            design=design,
+            task=task,
+            options=options.as_dict(),
+        )
+    return _finite_or_failed(sol)
+
+
+def _write_outputs(sol: Solution, args: argparse.Namespace) -> None:
+    """``--out`` (atomic) and ``--plot``, before anything is printed as a result."""
+    if args.out is not None:
+        try:
+            save_solution(sol, args.out)
+        except OSError as e:
+            raise ConfigError("--out", args.out, f"a writable file path ({e.strerror})") from None
+        sys.stderr.write(f"specta: wrote {args.out}\n")
+    if args.plot is not None:
+        from specta_mj.solution_plots import write_solution_plots
+
+        try:
+            paths = write_solution_plots(sol, args.plot)
+        except OSError as e:
+            raise ConfigError("--plot", args.plot, f"a writable folder ({e.strerror})") from None
+        sys.stderr.write(f"specta: wrote {len(paths)} figures to {args.plot}\n")
+
+
 def run(args: argparse.Namespace) -> int:
     """Execute ``specta solve``; returns the exit code (0 optimal, 1 not optimal)."""
-    from specta_mj.ocp import SolveOptions, solve
+    from specta_mj.ocp import SolveOptions
 
     design = _load(args.design, catalog.REFERENCE_SPECTA, SpectaDesign, "--design")
     stiff = _load(args.stiff_design, catalog.STIFF_REFERENCE, StiffDesign, "--stiff-design")
@@ -240,44 +280,13 @@ def run(args: argparse.Namespace) -> int:
         method=args.method,
     )
     _check_paths(args)
-    try:
-        with solver_output(args.verbose):
-            sol = solve(design, task, options, stiff_design=stiff)
-    except SpectaError:
-        raise
-    except Exception as e:  # a crash inside the solver is a failed solve, not a traceback
-        if args.verbose:
-            traceback.print_exc()
-        sol = Solution(
-            status="failed",
-            message=f"solver crashed: {type(e).__name__}: {e}".splitlines()[0],
-            design=design,
-            task=task,
-            options=options.as_dict(),
-        )
-    sol = _finite_or_failed(sol)
-
+    sol = _solve(design, stiff, task, options, args.verbose)
+    if sol.ok:
+        _write_outputs(sol, args)
     if args.json:
         sys.stdout.write(json.dumps(solve_summary(sol), allow_nan=False) + "\n")
     elif sol.ok:
         sys.stdout.write(format_table(sol) + "\n")
-    if not sol.ok:
-        if not args.json:
-            sys.stderr.write(f"specta: {format_table(sol)}\n")
-        return 1
-
-    if args.out is not None:
-        try:
-            save_solution(sol, args.out)
-        except OSError as e:
-            raise ConfigError("--out", args.out, f"a writable file path ({e.strerror})") from None
-        sys.stderr.write(f"specta: wrote {args.out}\n")
-    if args.plot is not None:
-        from specta_mj.solution_plots import write_solution_plots
-
-        try:
-            paths = write_solution_plots(sol, args.plot)
-        except OSError as e:
-            raise ConfigError("--plot", args.plot, f"a writable folder ({e.strerror})") from None
-        sys.stderr.write(f"specta: wrote {len(paths)} figures to {args.plot}\n")
-    return 0
+    else:
+        sys.stderr.write(f"specta: {format_table(sol)}\n")
+    return 0 if sol.ok else 1
