@@ -107,5 +107,24 @@ def test_task_beyond_motor_limits_is_one_line_exit_2():
     )
     assert proc.returncode == 2, proc.stderr
     assert proc.stdout == ""
-    assert proc.stderr.startswith("specta: error: ")
+    assert proc.stderr.startswith("specta: error: MgL = 60")
     assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr
+
+
+def test_reference_table_shows_the_same_figures(reference, capfd):
+    printed, _, _ = reference
+    assert main(["solve"]) == 0
+    out = capfd.readouterr().out
+    rows = {line.split("  ")[0].strip(): line.split() for line in out.splitlines() if line}
+    total = [float(x) for x in rows["SPECTA total"][2:6]]
+    sp = printed["specta"]
+    expect = [sp["energy_J"], sp["joule_J"], sp["friction_J"], sp["gearing_J"]]
+    assert total == pytest.approx(expect, abs=1e-3)
+    stiff = [float(x) for x in rows["stiff"][1:5]]
+    st = printed["stiff"]
+    assert stiff == pytest.approx(
+        [st[k] for k in ("energy_J", "joule_J", "friction_J", "gearing_J")], abs=1e-3
+    )
+    for unit in sp["units"]:
+        if unit["schedule"]:
+            assert rows[f"{unit['name']} (CT)"][-1] == unit["schedule"]
