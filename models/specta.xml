@@ -102,10 +102,10 @@
 
   <actuator>
     <general name="unit1/motor" joint="unit1/motor" forcelimited="true" forcerange="-0.4872 0.4872" biastype="affine" gainprm="0.0525"/>
-    <general name="unit1/spring" joint="unit1/drum" forcelimited="true" forcerange="-0.3 0" biastype="affine" gainprm="0" biasprm="0 -0.0381972"/>
     <general name="unit2/motor" joint="unit2/motor" forcelimited="true" forcerange="-0.056835 0.056835" biastype="affine" gainprm="0.0135"/>
-    <general name="unit2/spring" joint="unit2/drum" forcelimited="true" forcerange="-0.3 0" biastype="affine" gainprm="0" biasprm="0 -0.0381972"/>
     <general name="unit3/motor" joint="unit3/motor" forcelimited="true" forcerange="-0.056835 0.056835" biastype="affine" gainprm="0.0135"/>
+    <general name="unit1/spring" joint="unit1/drum" forcelimited="true" forcerange="-0.3 0" biastype="affine" gainprm="0" biasprm="0 -0.0381972"/>
+    <general name="unit2/spring" joint="unit2/drum" forcelimited="true" forcerange="-0.3 0" biastype="affine" gainprm="0" biasprm="0 -0.0381972"/>
   </actuator>
 
   <custom>

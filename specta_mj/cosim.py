@@ -272,11 +272,16 @@ def rollout(
         motor_acts.append(a)
         motors.append(m)
         motor_dofs.append(ui.motor_dof)
-    motor_acts, motor_dofs = np.array(motor_acts), np.array(motor_dofs)
+    nm = len(motor_acts)
+    if motor_acts != list(range(nm)):
+        raise ConfigError("model actuators", motor_acts, "the motors first, in unit order")
+    # Current limit: |I| <= I_nom and |R I + k_t w| <= U_max, as force bounds k_t I.
     kt = np.array([m.k_t for m in motors])
     R = np.array([m.R for m in motors])
-    Umax = np.array([m.U_max for m in motors])
-    Inom = np.array([m.I_nom for m in motors])
+    KI = kt * np.array([m.I_nom for m in motors])
+    A = kt * np.array([m.U_max for m in motors]) / R
+    B = kt * kt / R
+    motor_dofs = np.array(motor_dofs)
 
     _initial_state(model, data, sol, design)
     switch_steps = np.round(np.asarray(plan.switch_times_s) / dt).astype(int)
@@ -310,7 +315,7 @@ def rollout(
         raise ConfigError("switch_times_s[0]", plan.switch_times_s[:1], "0 (the initial state)")
     sw_steps = [int(s) for s in switch_steps] + [-1]
     status, message, k_end = "completed", "", n_steps
-    wall0 = time.perf_counter()
+    wall0, cpu0 = time.perf_counter(), time.process_time()
     step = mujoco.mj_step
     refresh, check = cfg.voltage_refresh_steps, cfg.check_every_steps
     fr = model.actuator_forcerange
@@ -318,38 +323,42 @@ def rollout(
     mujoco.mj_forward(model, data)
     con_init = data.qfrc_constraint.copy()
     verify = False
-    for k in range(n_steps):
-        if k == sw_steps[next_sw]:
-            while sw_steps[next_sw] == k or 0 <= sw_steps[next_sw] < k:
-                switches += apply_switch(k, plan.switch_modes[next_sw])
+    # Stretches between events (voltage refresh, lock switch, end): the inner loop does
+    # only the per-step work.
+    marks = set(range(0, n_steps, refresh)) | {s for s in sw_steps if 0 <= s < n_steps}
+    bounds = sorted(marks | {n_steps})
+    for a, b in zip(bounds[:-1], bounds[1:], strict=True):
+        if a == sw_steps[next_sw]:
+            while sw_steps[next_sw] == a:
+                switches += apply_switch(a, plan.switch_modes[next_sw])
                 next_sw += 1
             n_rows = len(seg_rows[-1][1]) + len(fric_dofs)
             verify = True
-        if k % refresh == 0:
+        if a % refresh == 0:
             w = qv[motor_dofs]
-            hi = np.minimum(Inom, (Umax - kt * w) / R)
-            lo = np.maximum(-Inom, (-Umax - kt * w) / R)
-            fr[motor_acts, 0] = kt * np.minimum(lo, hi)
-            fr[motor_acts, 1] = kt * hi
-        ctrl[:] = ctrl_tab[k]
-        for src, app, c, kf, kb in gbs:
-            T = c * qfc[src]
-            qa[app] = T * (kf if T * qv[app] >= 0.0 else kb)
-        step(model, data)
-        V[k + 1] = qv
-        F[k] = af
-        CON[k] = qfc
-        EFC[k, :n_rows] = data.efc_force[:n_rows]
+            hi = np.minimum(KI, A - B * w)
+            fr[:nm, 0] = np.minimum(np.maximum(-KI, -A - B * w), hi)
+            fr[:nm, 1] = hi
+        for k in range(a, b):
+            ctrl[:] = ctrl_tab[k]
+            for src, app, c, kf, kb in gbs:
+                T = c * qfc[src]
+                qa[app] = T * (kf if T * qv[app] >= 0.0 else kb)
+            step(model, data)
+            V[k + 1] = qv
+            F[k] = af
+            CON[k] = qfc
+            EFC[k, :n_rows] = data.efc_force[:n_rows]
         if verify:
             _verify_rows(data, seg_rows[-1][1], fric_dofs)
             verify = False
-        if k % check == 0 or k == n_steps - 1:
+        if b % check < b - a or b == n_steps:
             reason = _diverged(model, data, cfg.diverge_slip_rad)
             if reason:
-                status, k_end = "diverged", k
-                message = f"diverged at t = {(k + 1) * dt:.3f} s: {reason}"
+                status, k_end = "diverged", b - 1
+                message = f"diverged at t = {b * dt:.3f} s: {reason}"
                 break
-    wall = time.perf_counter() - wall0
+    wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     # Hinge positions integrate as q += dt v (semi-implicit Euler): rebuild them from the
     # logged speeds in the same order instead of copying qpos every step.
     Q[: k_end + 1] = np.cumsum(np.vstack([Q[:1], V[1 : k_end + 1] * dt]), axis=0)
@@ -358,6 +367,7 @@ def rollout(
     tr = _trace(dt, Q, V, F, APP, CON, EFC, seg_rows, fric_dofs, k_end, neq, nv)
     led = compute_ledger(tr, ix)
     led["qpos_rebuild_err_rad"] = qpos_err
+    led["cpu_s"] = cpu
     return _finish(
         sol, design, model, cfg, plan, ix, tr, led, seg_rows, lock_hist, switches, status,
         message, wall, keep_trace, controller.name,
@@ -525,6 +535,8 @@ def _finish(sol, design, model, cfg, plan, ix, tr, led, seg_rows, lock_hist, swi
         "wall_s": wall,
         "steps_per_s": (n - 1) / wall if wall > 0 else float("inf"),
         "realtime_factor": sim_s / wall if wall > 0 else float("inf"),
+        "cpu_s": led["cpu_s"],
+        "realtime_factor_cpu": sim_s / led["cpu_s"] if led["cpu_s"] > 0 else float("inf"),
     }
     meta = {
         "design": design_to_dict(design),

@@ -278,8 +278,6 @@ def _add_ct_unit(spec, unit, y: float, z_unit: float, z_axis: float, cfg: ModelC
             pos=[x, y + 0.05, (z_axis + z_unit) / 2],
             rgba=_BELT,
         )
-    _motor_actuator(spec, u, unit.motor)
-    _spring_actuator(spec, u, sp)
 
 
 def build_spec(
@@ -318,7 +316,12 @@ def build_spec(
         _add_ct_unit(spec, unit, y, z_unit, z_axis, cfg)
     cont = design.continuous
     _add_motor_body(spec, cont.name, cont, (0, -0.14, z_axis), cfg)
+    # Actuators: every motor first (CT units, then the continuous unit), then the springs.
+    for unit in design.ct_units:
+        _motor_actuator(spec, unit.name, unit.motor)
     _motor_actuator(spec, cont.name, cont.motor)
+    for unit in design.ct_units:
+        _spring_actuator(spec, unit.name, unit.spring)
     og = design.output_gearbox
     spec.worldbody.add_geom(
         name="output_gearbox_housing", type=mujoco.mjtGeom.mjGEOM_BOX,

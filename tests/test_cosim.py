@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 from test_cosim_fixture import hand_solution
@@ -94,10 +96,12 @@ class _NanAfter(OcpTracking):
 def test_divergence_stops_with_the_sim_time_and_keeps_the_log():
     res = rollout(hand_solution({"unit1": "DDDDDDDD"}), controller=_NanAfter(2.0))
     assert res.status == "diverged"
-    assert res.message.startswith("diverged at t = 2.0")
+    # Found at the next check (every 100 steps = 0.1 s), with the sim time in the message.
+    t_msg = float(re.match(r"diverged at t = ([0-9.]+) s: ", res.message).group(1))
+    assert 2.0 < t_msg <= 2.1 + 1e-9
     assert "NaN, Inf or a huge value in the controls" in res.message
     t = res.log["time_s"]
-    assert 1.9 < t[-1] <= 2.001
+    assert 1.9 < t[-1] < t_msg
     assert np.all(np.isfinite(res.log["qpos"][:-1]))
     assert res.log.meta["status"] == "diverged"
 
