@@ -2,7 +2,7 @@
   <compiler angle="radian" inertiafromgeom="false"/>
 
   <option timestep="0.001" tolerance="1e-12" iterations="50">
-    <flag contact="disable" eulerdamp="disable" autoreset="disable"/>
+    <flag contact="disable" eulerdamp="disable" autoreset="disable" island="disable"/>
   </option>
 
   <worldbody>

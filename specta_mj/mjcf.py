@@ -183,6 +183,7 @@ def _base_spec(cfg: ModelCfg, design, load: LoadCfg) -> mujoco.MjSpec:
         mujoco.mjtDisableBit.mjDSBL_CONTACT
         | mujoco.mjtDisableBit.mjDSBL_EULERDAMP
         | mujoco.mjtDisableBit.mjDSBL_AUTORESET
+        | mujoco.mjtDisableBit.mjDSBL_ISLAND  # one island anyway; skipping discovery is faster
     )
     return spec
 

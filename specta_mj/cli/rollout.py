@@ -106,12 +106,14 @@ def format_report(s: dict, led: dict) -> str:
         f"rollout of {s['design']} ({s['controller']}): {s['status']}"
         + (f" - {s['message']}" if s["message"] else ""),
         f"  simulated {s['sim_s']:.3f} s in {s['steps']} steps, wall {s['wall_s']:.2f} s "
-        f"({s['steps_per_s']:.0f} steps/s, {s['realtime_factor']:.0f}x real time)",
+        f"({s['steps_per_s']:.0f} steps/s, {s['realtime_factor']:.0f}x real time; CPU "
+        f"{s['cpu_s']:.2f} s, {s['realtime_factor_cpu']:.0f}x)",
         "",
         f"  {'unit':<8}{'rollout J':>11}{'OCP J':>11}{'diff J':>9}{'Joule':>9}"
         f"{'friction':>9}{'gearing':>9}{'hyst.':>8}{'slip':>8}{'|I|max A':>9}{'|U|max V':>9}",
     ]
     for u in s["units"]:
+        u = {k: (0.0 if isinstance(x, float) and abs(x) < 1e-12 else x) for k, x in u.items()}
         lines.append(
             f"  {u['name']:<8}{u['energy_J']:>11.3f}{u['ocp_energy_J']:>11.3f}"
             f"{u['diff_J']:>9.3f}{u['joule_J']:>9.3f}{u['friction_J']:>9.3f}"
