@@ -68,8 +68,10 @@ def test_suppressed_clutch_changes_energy_and_wind_clearly():
     assert abs(e_bad - e_ok) > 0.05 * e_ok
     w_ok, w_bad = ok.log["spring_wind_rad"][:, 0], bad.log["spring_wind_rad"][:, 0]
     assert np.max(np.abs(w_ok - w_bad)) > 5.0
-    # Unconnected, the spring runs down to its safety stop and stays there, not below.
-    assert np.min(w_bad) > -1e-3 and w_bad[-1] < 0.1
+    # Unconnected, the spring runs down to its safety stop (a soft stop: the impact at
+    # ~350 rad/s sinks in a little for a few ms) and is held there, not below.
+    t = bad.log["time_s"]
+    assert np.min(w_bad[t > 1.0]) > -1e-4 and abs(w_bad[-1]) < 1e-4
     assert bad.summary["ledger_residual_rel"] <= 0.005
 
 

@@ -43,7 +43,7 @@ def hand_solution(
     design: SpectaDesign = catalog.REFERENCE_SPECTA,
     task: TaskCfg | None = None,
     n1: int = 251,
-    wind0_rad: float = 20.0,
+    wind0_rad: float = 30.0,
 ) -> Solution:
     """A consistent Solution for the given schedules (missing units stay locked)."""
     task = task or TaskCfg()
