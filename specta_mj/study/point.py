@@ -103,8 +103,6 @@ def solution_columns(sol: Any) -> dict:
                 recruited.append(u.name)
     out["recruited"] = ",".join(recruited)
     out["n_recruited"] = len(recruited)
-    out["solve_time_s"] = sol.solve_time_s
-    out["nlp_count"] = sol.nlp_count
     return out
 
 
@@ -134,6 +132,7 @@ def run_point(spec: PointSpec) -> PointOutcome:
         rec.update(stiff_columns(spec))
         sol = _solver(spec).solve(spec.task)
         rec["status"], rec["message"] = sol.status, sol.message
+        rec["solve_time_s"], rec["nlp_count"] = sol.solve_time_s, sol.nlp_count
         if sol.ok:
             rec.update(solution_columns(sol))
             from specta_mj.solution import solution_to_dict
