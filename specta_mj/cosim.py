@@ -335,6 +335,7 @@ def rollout(
             n_rows = len(seg_rows[-1][1]) + len(fric_dofs)
             verify = True
         if a % refresh == 0:
+            locks.advance_ratchets()
             w = qv[motor_dofs]
             hi = np.minimum(KI, A - B * w)
             fr[:nm, 0] = np.minimum(np.maximum(-KI, -A - B * w), hi)
@@ -522,6 +523,8 @@ def _finish(sol, design, model, cfg, plan, ix, tr, led, seg_rows, lock_hist, swi
         "steps": n - 1,
         "energy_J": e_total,
         "ocp_energy_J": ocp_total,
+        "energy_no_regen_J": float(led["totals"]["energy_no_regen_J"]),
+        "ocp_energy_no_regen_J": float(sol.totals.get("energy_no_regen_J", np.nan)),
         "rel_diff": (e_total - ocp_total) / abs(ocp_total) if ocp_total else float("nan"),
         "tracking_rms_deg": float(np.sqrt(np.mean(err_deg**2))),
         "tracking_max_deg": float(np.max(np.abs(err_deg))),

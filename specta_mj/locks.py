@@ -98,6 +98,7 @@ class LockSwitch:
                 raise LockStateError(f"suppress: {s!r} is not a clutch; allowed {sorted(known)}")
         self._suppressed = {element_id(model, eq, s) for s in suppress}
         self.state = {u: (-1, -1, -1) for u in self.units}
+        self._locked: list[tuple[int, int]] = []
 
     def reset_offset(self, eq_id: int) -> None:
         """Set the offset of joint equality ``eq_id`` so that it holds at the present qpos."""
@@ -129,6 +130,11 @@ class LockSwitch:
         wind = float(d.qpos[m.jnt_qposadr[ids.drum_joint]])
         m.jnt_range[ids.drum_joint, 0] = max(0.0, wind) if lam == 0 else 0.0
         self.state[unit] = (psi, lam, gamma)
+        self._locked = [
+            (self._ids[u].drum_joint, int(m.jnt_qposadr[self._ids[u].drum_joint]))
+            for u, st in self.state.items()
+            if st[1] == 0
+        ]
 
     def apply_all(self, modes: dict[str, str]) -> None:
         """Switch several units (all rules are checked before anything changes)."""
@@ -138,6 +144,19 @@ class LockSwitch:
             check_lock_state(unit, *mode_locks(unit, mode))
         for unit, mode in modes.items():
             self.apply(unit, mode)
+
+    def advance_ratchets(self) -> None:
+        """Let each locked pawl catch up with a drum that was wound further while locked.
+
+        The pawl lets the drum wind; without this the limit would stay where the unit was
+        locked and the drum could unwind back to it. Called every few steps (the teeth are
+        modelled as continuous).
+        """
+        m, d = self.model, self.data
+        for j, q in self._locked:
+            wind = d.qpos[q]
+            if wind > m.jnt_range[j, 0]:
+                m.jnt_range[j, 0] = wind
 
     def lock_array(self) -> np.ndarray:
         """(n_ct, 3) int array of the present (psi, lambda, gamma)."""

@@ -140,3 +140,18 @@ def test_hysteresis_in_the_run_costs_energy():
     assert h == pytest.approx(0.1 * catalog.SR89.T_spring * path, rel=0.02)
     assert hyst.summary["energy_J"] > ideal.summary["energy_J"] + 0.5 * h
     assert hyst.summary["ledger_residual_rel"] <= 0.005
+
+
+def test_suppressed_clutch_on_an_ocp_solution(ocp_solutions):
+    """The OCP's schedule with the recruited unit's output clutch failing to engage."""
+    sol = ocp_solutions[(70, 10)]
+    recruited = [u.name for u in sol.units if u.kind == "ct" and "D" in u.schedule]
+    assert recruited, "the optimiser recruits a CT unit at (70, 10)"
+    u = recruited[0]
+    ok = rollout(sol)
+    bad = rollout(sol, cfg=CosimCfg(suppress=(f"{u}/gamma",)))
+    i = [x.name for x in sol.design.ct_units].index(u)
+    assert abs(bad.summary["energy_J"] - ok.summary["energy_J"]) > 0.02 * ok.summary["energy_J"]
+    dw = np.abs(bad.log["spring_wind_rad"][:, i] - ok.log["spring_wind_rad"][:, i])
+    assert np.max(dw) > 1.0
+    assert bad.summary["ledger_residual_rel"] <= 0.005

@@ -88,7 +88,11 @@ def test_ratchet_blocks_unwinding_and_lets_the_drum_wind():
     _run(m, d, 2000)  # the spring pulls towards unwinding for 2 s
     assert abs(d.qpos[joint_dof(m, drum)] - 10.0) < 1e-5
     _run(m, d, 300, {drum: 0.6})  # pushing it the winding way: it winds (pawl clicks)
-    assert d.qpos[joint_dof(m, drum)] > 10.5
+    locks.advance_ratchets()  # the pawl falls into the next tooth
+    wound = d.qpos[joint_dof(m, drum)]
+    assert wound > 10.5
+    _run(m, d, 1000)  # released: the spring pulls back, the pawl holds at the new angle
+    assert abs(d.qpos[joint_dof(m, drum)] - wound) < 1e-2
 
 
 def test_spring_is_never_driven_past_fully_unwound():
