@@ -112,3 +112,28 @@ def test_port_in_use_moves_to_the_next_free_one(capsys):
             assert f"port {busy} is in use, using port {server.get_port()}" in out
         finally:
             server.stop()
+
+
+def test_solution_is_rolled_out_first(tmp_path):
+    """A solution JSON is replayed by the co-simulation, then played (reference point)."""
+    from specta_mj import catalog
+    from specta_mj.ocp import solve
+    from specta_mj.solution import save_solution
+    from specta_mj.task import TaskCfg
+
+    sol = solve(catalog.REFERENCE_SPECTA, TaskCfg(theta_level_deg=70.0, dtheta_deg=10.0))
+    assert sol.ok, sol.message
+    path = tmp_path / "reference.json"
+    save_solution(sol, path)
+    assert sniff(path) == "solution"
+    model, rec = open_source(path)
+    assert rec.qpos.shape[1] == model.nq and rec.duration_s == pytest.approx(50.0)
+    # The rollout follows the solution's schedule: segment k of unit u has its letter.
+    edges = sol.segment_edges_s
+    for u, name in enumerate(rec.ct_names):
+        schedule = sol.unit(name).schedule
+        for k, letter in enumerate(schedule):
+            mid = 0.5 * (edges[k] + edges[k + 1])
+            assert rec.modes(rec.frame_at(mid))[u] == letter
+    # Its cumulative energy ends near the solution's (same task, simulated drivetrain).
+    assert rec.energy_J[-1].sum() == pytest.approx(sol.totals["energy_J"], rel=0.05)

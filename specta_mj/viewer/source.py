@@ -140,7 +140,10 @@ def rollout_solution(sol: Solution) -> RolloutLog:
             "rolling out a solution needs specta_mj.cosim, which this checkout lacks; "
             "open a rollout log (specta rollout --out) instead"
         ) from None
-    return cosim.rollout_solution(sol)
+    result = cosim.rollout(sol)
+    if not result.ok:
+        print(f"specta view: warning: {result.message}; showing the rollout up to there")
+    return result.log
 
 
 def open_source(path: str | Path) -> tuple[mujoco.MjModel, Recording]:
