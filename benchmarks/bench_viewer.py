@@ -28,15 +28,10 @@ import viser
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
+from specta_mj.viewer import browser as chromium  # noqa: E402
 from specta_mj.viewer.playback import Playback  # noqa: E402
 from specta_mj.viewer.scene import SpectaScene  # noqa: E402
 from specta_mj.viewer.source import open_source  # noqa: E402
-
-CHROMIUM_ARGS = [
-    "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-    "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-quic",
-    "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-]  # fmt: skip
 
 
 def _load(path: str | None):
@@ -84,7 +79,7 @@ def main() -> None:
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
+        browser = chromium.launch(p)
         page = browser.new_page(viewport={"width": args.width, "height": args.height})
         page.goto(f"http://127.0.0.1:{server.get_port()}/")
         page.wait_for_selector("#specta-time", timeout=30_000)

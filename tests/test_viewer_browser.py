@@ -9,32 +9,20 @@ import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
 from test_viewer_fixtures import reference_log
 
 from specta_mj.rollout_log import save_rollout_log
+from specta_mj.viewer.browser import CHROMIUM, click_slider, launch
 
-CHROMIUM = Path("/usr/bin/chromium")
 SPECTA_MAIN = "import sys; from specta_mj.cli import main; sys.exit(main(sys.argv[1:]))"
 """The ``specta`` console script, run by the test's own interpreter."""
-CHROMIUM_ARGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-    "--disable-quic",
-    # WebGL without a GPU: ANGLE on SwiftShader (software) is what headless chromium offers.
-    "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader",
-]
 
 pytestmark = [
     pytest.mark.browser,
+    pytest.mark.slow,  # ~12 s alone, up to ~30 s on a busy 2-core machine
     pytest.mark.skipif(
         not CHROMIUM.exists(), reason="/usr/bin/chromium absent (./run.sh test apt-installs it)"
     ),
@@ -66,12 +54,6 @@ def _wait_for_scene(page, timeout_s: float = 30.0) -> np.ndarray:
         time.sleep(0.5)
 
 
-def _slider_click(page, fraction: float) -> None:
-    track = page.locator(".mantine-Slider-root").first
-    box = track.bounding_box()
-    page.mouse.click(box["x"] + fraction * box["width"], box["y"] + box["height"] / 2)
-
-
 def test_cli_view_serves_a_log_end_to_end(tmp_path):
     """``specta view LOG --port 0`` prints its URL; the page shows and scrubs the rollout."""
     playwright = pytest.importorskip("playwright.sync_api")
@@ -90,7 +72,7 @@ def test_cli_view_serves_a_log_end_to_end(tmp_path):
         assert match, f"no URL printed: {line!r}"
         url = f"http://127.0.0.1:{match.group(1)}/"
         with playwright.sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
+            browser = launch(p)
             try:
                 page = browser.new_page(viewport={"width": 1100, "height": 700})
                 page.goto(url)
@@ -99,7 +81,7 @@ def test_cli_view_serves_a_log_end_to_end(tmp_path):
                 assert _non_background_fraction(before) > 0.02, "3D view is blank"
                 panel = page.locator("#specta-time").locator("xpath=..")
                 assert "CHARGING" in panel.inner_text()
-                _slider_click(page, 0.5)
+                click_slider(page, 0.5)
                 page.wait_for_function(
                     "document.querySelector('#specta-time').innerText.indexOf('t = 0.000') < 0",
                     timeout=10_000,
@@ -114,7 +96,7 @@ def test_cli_view_serves_a_log_end_to_end(tmp_path):
             finally:
                 browser.close()
     finally:
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(signal.SIGTERM)
         try:
             code = proc.wait(timeout=10)
         except subprocess.TimeoutExpired:

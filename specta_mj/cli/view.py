@@ -4,13 +4,15 @@
 out with the co-simulation first; ``specta view --live [--design D]`` runs the
 co-simulation inside the viewer with GUI controls. The file kind is read from its content.
 The server's URL is printed; a port in use is replaced by the next free one (printed too).
-Ctrl+C stops the server (exit 0). Bad input -- a missing or corrupt file, another format or
-version, an invalid port -- is one line ``specta: error: ...`` and exit code 2.
+Ctrl+C or SIGTERM stops the server (exit 0). Bad input -- a missing or corrupt file,
+another format or version, an invalid port -- is one line ``specta: error: ...`` and exit
+code 2.
 """
 
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 
 from specta_mj.exceptions import ConfigError
@@ -69,11 +71,18 @@ def run(args: argparse.Namespace) -> int:
     server = start_server(args.port, args.host)
     loop = start(server)
     print(f"specta view: {server_url(server)}  (Ctrl+C to stop)", flush=True)
+    # SIGTERM (a service manager, `kill`) stops as cleanly as Ctrl+C.
+    previous = signal.signal(signal.SIGTERM, _raise_interrupt)
     try:
         loop.run()
     except KeyboardInterrupt:
         sys.stderr.write("specta view: stopped\n")
     finally:
+        signal.signal(signal.SIGTERM, previous)
         loop.stop()
         server.stop()
     return 0
+
+
+def _raise_interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt

@@ -39,7 +39,7 @@ OPEN_OPACITY = 0.35
 WIND_RGB = (240, 160, 20)
 """Spring wind bar: amber."""
 
-CLUTCH_RADIUS_M = 0.030
+CLUTCH_RADIUS_M = 0.040
 CLUTCH_WIDTH_M = 0.014
 """Engaged clutch ring around the two discs [m]; an open one is drawn half as wide."""
 PAWL_HALF_M = (0.010, 0.012, 0.016)
