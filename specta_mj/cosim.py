@@ -58,7 +58,9 @@ class CosimCfg:
     log_stride: int = 10
     """Log every n-th step in the rollout log (the ledger always uses every step)."""
     voltage_refresh_steps: int = 10
-    """Steps between updates of the voltage-dependent current limits."""
+    """Steps between updates of the voltage-dependent current limits (and ratchets)."""
+    voltage_margin_V: float = 6.0
+    """Within this of U_max (back-EMF + R I_nom), the current limit follows every step."""
     check_every_steps: int = 100
     """Steps between divergence checks."""
     diverge_slip_rad: float = 1e-2
@@ -76,6 +78,7 @@ class CosimCfg:
         if self.hysteresis is not None:
             v.in_range("hysteresis", self.hysteresis, 0.0, 0.99)
         v.positive("diverge_slip_rad", self.diverge_slip_rad)
+        v.non_negative("voltage_margin_V", self.voltage_margin_V)
         v.non_negative("settle_s", self.settle_s)
 
 
@@ -282,6 +285,21 @@ def rollout(
     A = kt * np.array([m.U_max for m in motors]) / R
     B = kt * kt / R
     motor_dofs = np.array(motor_dofs)
+    # Below this speed even I_nom leaves `voltage_margin_V` of the supply unused.
+    Umax = np.array([m.U_max for m in motors])
+    Inom = np.array([m.I_nom for m in motors])
+    w_near = np.maximum(Umax - cfg.voltage_margin_V - R * Inom, 0.0) / kt
+    fr = model.actuator_forcerange
+
+    def voltage_bounds(w: np.ndarray) -> None:
+        """Force range k_t I with |I| <= I_nom and |R I + k_t w| <= U_max.
+
+        Back-driven faster than the supply can oppose (lo > hi), the current is what full
+        voltage against the back-EMF leaves (it may then exceed I_nom).
+        """
+        hi = np.minimum(KI, A - B * w)
+        fr[:nm, 0] = np.minimum(np.maximum(-KI, -A - B * w), hi)
+        fr[:nm, 1] = hi
 
     _initial_state(model, data, sol, design)
     switch_steps = np.round(np.asarray(plan.switch_times_s) / dt).astype(int)
@@ -318,7 +336,7 @@ def rollout(
     wall0, cpu0 = time.perf_counter(), time.process_time()
     step = mujoco.mj_step
     refresh, check = cfg.voltage_refresh_steps, cfg.check_every_steps
-    fr = model.actuator_forcerange
+    near = False
     n_rows = 0
     mujoco.mj_forward(model, data)
     con_init = data.qfrc_constraint.copy()
@@ -337,10 +355,11 @@ def rollout(
         if a % refresh == 0:
             locks.advance_ratchets()
             w = qv[motor_dofs]
-            hi = np.minimum(KI, A - B * w)
-            fr[:nm, 0] = np.minimum(np.maximum(-KI, -A - B * w), hi)
-            fr[:nm, 1] = hi
+            near = bool(np.any(np.abs(w) > w_near))
+            voltage_bounds(w)
         for k in range(a, b):
+            if near:  # close to the voltage limit: its current bound follows every step
+                voltage_bounds(qv[motor_dofs])
             ctrl[:] = ctrl_tab[k]
             for src, app, c, kf, kb in gbs:
                 T = c * qfc[src]
