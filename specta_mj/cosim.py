@@ -19,6 +19,7 @@ The ledger (:mod:`specta_mj.ledger`) is computed afterwards from the trace.
 
 from __future__ import annotations
 
+import json
 import time
 from dataclasses import asdict, dataclass, field
 
@@ -35,6 +36,7 @@ from specta_mj.ledger import ModelIndex, Trace, UnitIndex, compute_ledger
 from specta_mj.locks import LockSwitch, reset_all_offsets
 from specta_mj.mjcf import (
     FINGERPRINT_TEXT,
+    LOAD_TEXT,
     ModelCfg,
     build_model,
     check_names,
@@ -120,6 +122,13 @@ def _check_solution(sol: Solution, model: mujoco.MjModel | None) -> SpectaDesign
             raise SolutionFormatError(
                 f"the solution is for design {design.name!r} (fingerprint "
                 f"{design.fingerprint()}), the model was built for fingerprint {fp!r}"
+            )
+        text = model_text(model, LOAD_TEXT)
+        want = asdict(sol.task.load)
+        have = json.loads(text) if text else None
+        if have != want:
+            raise SolutionFormatError(
+                f"the solution's load {want} differs from the model's load {have}"
             )
     return design
 

@@ -75,3 +75,13 @@ def test_rollout_log_of_another_version_is_refused(tmp_path):
     np.savez(p, format=np.array("something-else"), format_version=np.array(1))
     with pytest.raises(SolutionFormatError, match="format = 'something-else', expected"):
         load_rollout_log(p)
+
+
+def test_checked_in_model_can_be_used_and_must_fit(solution_file, tmp_path, capsys):
+    assert main(["rollout", str(solution_file), "--model", "models/specta.xml", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["status"] == "completed"
+    sol = json.loads(solution_file.read_text())
+    sol["task"]["load"]["MgL"] = 12.0
+    (tmp_path / "mgl12.json").write_text(json.dumps(sol))
+    assert main(["rollout", str(tmp_path / "mgl12.json"), "--model", "models/specta.xml"]) == 2
+    assert "differs from the model's load" in capsys.readouterr().err
