@@ -32,7 +32,15 @@ from specta_mj import physics as ph
 from specta_mj import validate as v
 from specta_mj.design import SpectaDesign
 from specta_mj.exceptions import ConfigError, SolutionFormatError
-from specta_mj.ledger import ModelIndex, Trace, UnitIndex, compute_ledger
+from specta_mj.ledger import (
+    ModelIndex,
+    Trace,
+    UnitIndex,
+    compute_ledger,
+    equality_history,
+    steady_slip,
+    unit_series,
+)
 from specta_mj.locks import LockSwitch, reset_all_offsets
 from specta_mj.mjcf import (
     FINGERPRINT_TEXT,
@@ -175,6 +183,7 @@ def _index(model, design: SpectaDesign, load) -> ModelIndex:
         eq_j1=np.array([dof[j] for j in model.eq_obj1id], dtype=int),
         eq_j2=np.array([dof[j] for j in model.eq_obj2id], dtype=int),
         eq_c1=model.eq_data[:, 1].copy(),
+        eq_names=tuple(model.equality(e).name for e in range(model.neq)),
         load=load,
     )
 
@@ -270,45 +279,9 @@ def rollout(
         model.dof_frictionloss[ui.drum_dof] = h * u.spring.T_spring
     fric_dofs = np.flatnonzero(model.dof_frictionloss > 0)
 
-    # Motor drivers: native affine actuators; the command table holds I_ff + PD references.
-    ctrl_tab = np.zeros((n_steps, model.nu))
-    motor_acts, motors, motor_dofs = [], [], []
-    for ui in ix.units:
-        mp = plan.motors[ui.name]
-        a, m = ui.motor_act, ui.motor
-        cmd = np.asarray(mp.current_ff_A, dtype=float).copy()
-        if mp.angle_ref_rad is not None:
-            cmd += (mp.kp_N_m_rad * mp.angle_ref_rad + mp.kv_N_m_s_rad * mp.speed_ref_rad_s) / m.k_t
-        ctrl_tab[:, a] = cmd
-        model.actuator_biasprm[a, :3] = [0.0, -mp.kp_N_m_rad, -mp.kv_N_m_s_rad]
-        motor_acts.append(a)
-        motors.append(m)
-        motor_dofs.append(ui.motor_dof)
-    nm = len(motor_acts)
-    if motor_acts != list(range(nm)):
-        raise ConfigError("model actuators", motor_acts, "the motors first, in unit order")
-    # Current limit: |I| <= I_nom and |R I + k_t w| <= U_max, as force bounds k_t I.
-    kt = np.array([m.k_t for m in motors])
-    R = np.array([m.R for m in motors])
-    KI = kt * np.array([m.I_nom for m in motors])
-    A = kt * np.array([m.U_max for m in motors]) / R
-    B = kt * kt / R
-    motor_dofs = np.array(motor_dofs)
-    # Below this speed even I_nom leaves `voltage_margin_V` of the supply unused.
-    Umax = np.array([m.U_max for m in motors])
-    Inom = np.array([m.I_nom for m in motors])
-    w_near = np.maximum(Umax - cfg.voltage_margin_V - R * Inom, 0.0) / kt
-    fr = model.actuator_forcerange
-
-    def voltage_bounds(w: np.ndarray) -> None:
-        """Force range k_t I with |I| <= I_nom and |R I + k_t w| <= U_max.
-
-        Back-driven faster than the supply can oppose (lo > hi), the current is what full
-        voltage against the back-EMF leaves (it may then exceed I_nom).
-        """
-        hi = np.minimum(KI, A - B * w)
-        fr[:nm, 0] = np.minimum(np.maximum(-KI, -A - B * w), hi)
-        fr[:nm, 1] = hi
+    ctrl_tab = _command_table(model, ix, plan, n_steps)
+    vlim = _VoltageLimit(model, ix, cfg.voltage_margin_V)
+    motor_dofs = vlim.motor_dofs
 
     _initial_state(model, data, sol, design)
     switch_steps = np.round(np.asarray(plan.switch_times_s) / dt).astype(int)
@@ -364,11 +337,11 @@ def rollout(
         if a % refresh == 0:
             locks.advance_ratchets()
             w = qv[motor_dofs]
-            near = bool(np.any(np.abs(w) > w_near))
-            voltage_bounds(w)
+            near = vlim.near(w)
+            vlim(w)
         for k in range(a, b):
             if near:  # close to the voltage limit: its current bound follows every step
-                voltage_bounds(qv[motor_dofs])
+                vlim(qv[motor_dofs])
             ctrl[:] = ctrl_tab[k]
             for src, app, c, kf, kb in gbs:
                 T = c * qfc[src]
@@ -401,6 +374,59 @@ def rollout(
         sol, design, model, cfg, plan, ix, tr, led, seg_rows, lock_hist, switches, status,
         message, wall, keep_trace, controller.name,
     )  # fmt: skip
+
+
+def _command_table(model, ix: ModelIndex, plan, n_steps: int) -> np.ndarray:
+    """Per-step ``ctrl`` rows; writes each driver's PD gains into its actuator's bias.
+
+    A driver is the affine actuator ``k_t ctrl - kp theta - kv w``; with
+    ``ctrl = I_ff + (kp theta_ref + kv w_ref) / k_t`` its force is
+    ``k_t I_ff + kp (theta_ref - theta) + kv (w_ref - w)``.
+    """
+    tab = np.zeros((n_steps, model.nu))
+    for i, ui in enumerate(ix.units):
+        if ui.motor_act != i:
+            raise ConfigError("model actuators", ui.motor_act, "the motors first, in unit order")
+        mp = plan.motors.get(ui.name)
+        if mp is None:
+            raise ConfigError("plan.motors", sorted(plan.motors), f"a driver for {ui.name}")
+        cmd = np.asarray(mp.current_ff_A, dtype=float)
+        if cmd.shape != (n_steps,):
+            raise ConfigError(f"plan.motors[{ui.name}].current_ff_A", cmd.shape, f"({n_steps},)")
+        if mp.angle_ref_rad is not None:
+            pd = mp.kp_N_m_rad * mp.angle_ref_rad + mp.kv_N_m_s_rad * mp.speed_ref_rad_s
+            cmd = cmd + pd / ui.motor.k_t
+        tab[:, ui.motor_act] = cmd
+        model.actuator_biasprm[ui.motor_act, :3] = [0.0, -mp.kp_N_m_rad, -mp.kv_N_m_s_rad]
+    return tab
+
+
+class _VoltageLimit:
+    """The drivers' force range ``k_t I``: ``|I| <= I_nom`` and ``|R I + k_t w| <= U_max``.
+
+    Back-driven faster than the supply can oppose (``lo > hi``), the current is what full
+    voltage against the back-EMF leaves (it may then exceed I_nom).
+    """
+
+    def __init__(self, model, ix: ModelIndex, margin_V: float):
+        ms = [u.motor for u in ix.units]
+        kt, R = np.array([m.k_t for m in ms]), np.array([m.R for m in ms])
+        Umax, Inom = np.array([m.U_max for m in ms]), np.array([m.I_nom for m in ms])
+        self.KI, self.A, self.B = kt * Inom, kt * Umax / R, kt * kt / R
+        self.n = len(ms)
+        self.fr = model.actuator_forcerange
+        self.motor_dofs = np.array([u.motor_dof for u in ix.units])
+        # Below this speed even I_nom leaves `margin_V` of the supply unused.
+        self.w_near = np.maximum(Umax - margin_V - R * Inom, 0.0) / kt
+
+    def near(self, w: np.ndarray) -> bool:
+        """Whether a rotor runs close enough to the voltage limit to need every-step bounds."""
+        return bool(np.any(np.abs(w) > self.w_near))
+
+    def __call__(self, w: np.ndarray) -> None:
+        hi = np.minimum(self.KI, self.A - self.B * w)
+        self.fr[: self.n, 0] = np.minimum(np.maximum(-self.KI, -self.A - self.B * w), hi)
+        self.fr[: self.n, 1] = hi
 
 
 def _copy_model(model: mujoco.MjModel) -> mujoco.MjModel:
@@ -480,18 +506,6 @@ def _trace(dt, Q, V, F, APP, CON, EFC, seg_rows, fric_dofs, k_end, neq, nv) -> T
     )  # fmt: skip
 
 
-def _per_step(seg_rows, n: int, neq: int) -> tuple[np.ndarray, np.ndarray]:
-    """eq_active (n, neq) and offsets c0 (n, neq) at each of n instants."""
-    active = np.zeros((n, neq), dtype=np.uint8)
-    c0 = np.zeros((n, neq))
-    bounds = [s[0] for s in seg_rows] + [n]
-    for (k0, act, off), k1 in zip(seg_rows, bounds[1:], strict=True):
-        k1 = min(k1, n)
-        active[k0:k1, act] = 1
-        c0[k0:k1] = off
-    return active, c0
-
-
 def _finish(sol, design, model, cfg, plan, ix, tr, led, seg_rows, lock_hist, switches,
             status, message, wall, keep_trace, controller_name) -> RolloutResult:  # fmt: skip
     from specta_mj.design import design_to_dict
@@ -499,33 +513,19 @@ def _finish(sol, design, model, cfg, plan, ix, tr, led, seg_rows, lock_hist, swi
     dt = tr.dt_s
     n = tr.qpos.shape[0]  # instants 0..k_end
     t = np.arange(n) * dt
-    eq_act, c0 = _per_step(seg_rows, n, model.neq)
+    eq_act, c0 = equality_history(seg_rows, n, model.neq)
     lock = np.zeros((n, len(design.ct_units), 3), dtype=np.int8)
     bounds = [h[0] for h in lock_hist] + [n]
     for (k0, arr), k1 in zip(lock_hist, bounds[1:], strict=True):
         lock[k0:k1] = arr
-    # Per-unit electrical series (per step, then at the instants: value of the step before).
-    vbar = 0.5 * (tr.qvel[1:] + tr.qvel[:-1])
-    n_units = len(ix.units)
-    cur = np.zeros((n, n_units))
-    volt = np.zeros((n, n_units))
-    pw = np.zeros((n, n_units))
-    spd = np.zeros((n, n_units))
-    energy = np.zeros((n, n_units))
-    for i, u in enumerate(ix.units):
-        I = tr.actuator_force[:, u.motor_act] / u.motor.k_t
-        U = ph.motor_voltage(u.motor, I, vbar[:, u.motor_dof])
-        cur[1:, i], volt[1:, i], pw[1:, i] = I, U, U * I
-        if n > 1:
-            cur[0, i], volt[0, i], pw[0, i] = I[0], U[0], U[0] * I[0]
-        spd[:, i] = tr.qvel[:, u.motor_dof]
-        energy[1:, i] = np.cumsum(U * I) * dt
+    ser = unit_series(tr, ix)
+    cur, volt = ser["current_A"], ser["voltage_V"]
     link = tr.qpos[:, ix.link_dof]
     ref = sol.task.profile(t).theta
     err_deg = np.degrees(link - ref)
     wind = np.stack([tr.qpos[:, u.drum_dof] for u in ix.units if u.kind == "ct"], axis=1) \
         if design.ct_units else np.zeros((n, 0))  # fmt: skip
-    slip = _steady_slip(tr.qpos, model, eq_act, c0, cfg.settle_s, dt)
+    slip = steady_slip(tr.qpos, ix, eq_act, c0, int(round(cfg.settle_s / dt)))
     idx = np.unique(np.r_[np.arange(0, n, cfg.log_stride), n - 1])
     sim_s = (n - 1) * dt
     ocp_total = float(sol.totals.get("energy_J", np.nan))
@@ -588,36 +588,10 @@ def _finish(sol, design, model, cfg, plan, ix, tr, led, seg_rows, lock_hist, swi
     }
     arrays = {
         "time_s": t[idx], "qpos": tr.qpos[idx], "qvel": tr.qvel[idx], "eq_active": eq_act[idx],
-        "lock_state": lock[idx], "spring_wind_rad": wind[idx], "current_A": cur[idx],
-        "voltage_V": volt[idx], "power_W": pw[idx], "motor_torque_N_m": cur[idx] * np.array(
-            [u.motor.k_t for u in ix.units]), "motor_speed_rad_s": spd[idx],
-        "energy_J": energy[idx], "link_angle_rad": link[idx], "link_ref_rad": ref[idx],
+        "lock_state": lock[idx], "spring_wind_rad": wind[idx],
+        **{k: val[idx] for k, val in ser.items()},
+        "link_angle_rad": link[idx], "link_ref_rad": ref[idx],
     }  # fmt: skip
     log = RolloutLog(arrays=arrays, meta=meta, ledger=led)
     return RolloutResult(log=log, ledger=led, summary=summary, status=status, message=message,
                          trace=tr if keep_trace else None)  # fmt: skip
-
-
-def _steady_slip(Q, model, eq_act, c0, settle_s: float, dt: float) -> dict[str, float]:
-    """Largest |q1 - c0 - c1 q2| of each clutch equality while engaged and settled [rad]."""
-    out = {}
-    settle = int(round(settle_s / dt))
-    for e in range(model.neq):
-        name = model.equality(e).name
-        if not (name.endswith("/psi") or name.endswith("/gamma")):
-            continue
-        on = eq_act[:, e].astype(bool)
-        if not on.any():
-            continue
-        # Exclude the first `settle` instants after each engagement.
-        start = np.flatnonzero(on & ~np.r_[False, on[:-1]])
-        ok = on.copy()
-        for s in start:
-            ok[s : s + settle] = False
-        if not ok.any():
-            continue
-        j1, j2 = model.eq_obj1id[e], model.eq_obj2id[e]
-        q1, q2 = Q[:, model.jnt_qposadr[j1]], Q[:, model.jnt_qposadr[j2]]
-        err = np.abs(q1 - c0[:, e] - model.eq_data[e, 1] * q2)
-        out[name] = float(np.max(err[ok]))
-    return out

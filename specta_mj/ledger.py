@@ -83,6 +83,8 @@ class ModelIndex:
     eq_j2: np.ndarray
     eq_c1: np.ndarray
     """(neq,) ratio of ``q1 = c0 + c1 q2``."""
+    eq_names: tuple[str, ...]
+    """Equality names in model order."""
     load: LoadCfg
 
 
@@ -188,3 +190,64 @@ def compute_ledger(tr: Trace, ix: ModelIndex) -> dict:
         "throughput_J": float(gross),
         "residual_rel": float(abs(residual) / gross) if gross > 0 else 0.0,
     }
+
+
+def unit_series(tr: Trace, ix: ModelIndex) -> dict[str, np.ndarray]:
+    """Per-unit electrical time series at the ``N + 1`` instants, ``(N + 1, n_units)``.
+
+    The value at instant ``k >= 1`` is that of the step ending there (the current is held
+    over a step); instant 0 repeats step 0. Keys: ``current_A``, ``voltage_V``, ``power_W``,
+    ``motor_torque_N_m``, ``motor_speed_rad_s``, ``energy_J`` (cumulative electrical).
+    """
+    n = tr.qpos.shape[0]
+    vbar = 0.5 * (tr.qvel[1:] + tr.qvel[:-1])
+    out = {k: np.zeros((n, len(ix.units))) for k in
+           ("current_A", "voltage_V", "power_W", "motor_torque_N_m", "motor_speed_rad_s",
+            "energy_J")}  # fmt: skip
+    for i, u in enumerate(ix.units):
+        I = tr.actuator_force[:, u.motor_act] / u.motor.k_t
+        U = ph.motor_voltage(u.motor, I, vbar[:, u.motor_dof])
+        for key, val in (("current_A", I), ("voltage_V", U), ("power_W", U * I)):
+            out[key][1:, i] = val
+            out[key][0, i] = val[0] if len(val) else 0.0
+        out["motor_torque_N_m"][:, i] = u.motor.k_t * out["current_A"][:, i]
+        out["motor_speed_rad_s"][:, i] = tr.qvel[:, u.motor_dof]
+        out["energy_J"][1:, i] = np.cumsum(U * I) * tr.dt_s
+    return out
+
+
+def equality_history(
+    segments: list[tuple[int, np.ndarray, np.ndarray]], n: int, neq: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """eq_active ``(n, neq)`` and offsets ``c0`` ``(n, neq)`` at each of ``n`` instants.
+
+    ``segments`` holds ``(first instant, active equality ids, offsets)`` per lock switch.
+    """
+    active = np.zeros((n, neq), dtype=np.uint8)
+    c0 = np.zeros((n, neq))
+    bounds = [s[0] for s in segments] + [n]
+    for (k0, act, off), k1 in zip(segments, bounds[1:], strict=True):
+        k1 = min(k1, n)
+        active[k0:k1, act] = 1
+        c0[k0:k1] = off
+    return active, c0
+
+
+def steady_slip(
+    qpos: np.ndarray, ix: ModelIndex, active: np.ndarray, c0: np.ndarray, settle: int
+) -> dict[str, float]:
+    """Largest ``|q1 - c0 - c1 q2|`` of each clutch (psi, gamma) while engaged, leaving out
+    the first ``settle`` instants after each engagement [rad]."""
+    out = {}
+    for e, name in enumerate(ix.eq_names):
+        if not (name.endswith("/psi") or name.endswith("/gamma")):
+            continue
+        on = active[:, e].astype(bool)
+        ok = on.copy()
+        for s in np.flatnonzero(on & ~np.r_[False, on[:-1]]):
+            ok[s : s + settle] = False
+        if not ok.any():
+            continue
+        err = np.abs(qpos[:, ix.eq_j1[e]] - c0[:, e] - ix.eq_c1[e] * qpos[:, ix.eq_j2[e]])
+        out[name] = float(np.max(err[ok]))
+    return out
