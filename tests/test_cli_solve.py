@@ -106,9 +106,12 @@ def test_arguments_reach_the_solver(fake, tmp_path):
     ])  # fmt: skip
     assert rc == 0
     design, task, opts, stiff = fake.calls[-1]
-    assert design == load_design("scenes/reference.toml")
+    # --eta-out is applied to the design, so the solution file carries it
+    assert design.output_gearbox.eta == 0.8 and opts.eta_out is None
+    ref = load_design("scenes/reference.toml")
+    assert (design.ct_units, design.continuous) == (ref.ct_units, ref.continuous)
     assert (task.theta_level_deg, task.dtheta_deg, task.load.MgL) == (120.0, 20.0, 12.0)
-    assert (opts.N1, opts.N2, opts.hysteresis, opts.eta_out) == (100, 4, 0.1, 0.8)
+    assert (opts.N1, opts.N2, opts.hysteresis) == (100, 4, 0.1)
     assert opts.units == ("unit1",)
     assert opts.rising_region and not opts.recuperation and opts.method == "bonmin"
     assert stiff == catalog.STIFF_REFERENCE
@@ -215,8 +218,8 @@ BAD_INPUT = [
     (["--mgl", "-1"], "MgL = -1.0 is invalid: allowed a finite number >= 0"),
     (["--units", "unit9"], "--units = 'unit9' is invalid: allowed one of none, unit1, unit2"),
     (["--units", "unit1,unit3"], "--units = 'unit3' is invalid: allowed one of none, unit1, unit2"),
-    (["--eta-out", "1.5"], "eta_out = 1.5 is invalid: allowed (0, 1]"),
-    (["--eta-out", "0"], "eta_out = 0.0 is invalid: allowed (0, 1]"),
+    (["--eta-out", "1.5"], "--eta-out = 1.5 is invalid: allowed (0, 1]"),
+    (["--eta-out", "0"], "--eta-out = 0.0 is invalid: allowed (0, 1]"),
     (["--hysteresis", "1.5"], "hysteresis = 1.5 is invalid: allowed [0, 0.99]"),
     (["--n1", "5"], "N1 = 5 is invalid: allowed an integer >= 10"),
     (

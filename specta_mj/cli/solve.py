@@ -28,7 +28,7 @@ from pathlib import Path
 
 from specta_mj import catalog
 from specta_mj.design import SpectaDesign, StiffDesign
-from specta_mj.design_io import load_design
+from specta_mj.design_io import load_design, with_override
 from specta_mj.exceptions import ConfigError, SpectaError, UnknownNameError
 from specta_mj.parts import LoadCfg
 from specta_mj.solution import Solution, save_solution
@@ -166,6 +166,13 @@ def _load(path: str | None, default, kind: type, what: str):
     return design
 
 
+def _with_eta_out(design: SpectaDesign, eta: float) -> SpectaDesign:
+    try:
+        return with_override(design, "output_gearbox.eta", eta)
+    except ConfigError as e:
+        raise ConfigError("--eta-out", eta, e.allowed) from None
+
+
 def _check_paths(args: argparse.Namespace) -> None:
     """Refuse unusable output paths before spending time on the solve."""
     if args.out is not None and Path(args.out).is_dir():
@@ -263,6 +270,10 @@ def run(args: argparse.Namespace) -> int:
     from specta_mj.ocp import SolveOptions
 
     design = _load(args.design, catalog.REFERENCE_SPECTA, SpectaDesign, "--design")
+    if args.eta_out is not None:
+        # Applied to the design rather than as SolveOptions.eta_out, so the solution file's
+        # design carries the efficiency it was solved for (rollout and viewer read it there).
+        design = _with_eta_out(design, args.eta_out)
     stiff = _load(args.stiff_design, catalog.STIFF_REFERENCE, StiffDesign, "--stiff-design")
     task = TaskCfg(
         theta_level_deg=args.theta_level,
@@ -276,7 +287,6 @@ def run(args: argparse.Namespace) -> int:
         rising_region=args.rising_region,
         units=parse_units(args.units, design),
         recuperation=not args.no_recuperation,
-        eta_out=args.eta_out,
         method=args.method,
     )
     _check_paths(args)
