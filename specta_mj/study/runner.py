@@ -211,6 +211,7 @@ def run_sweep(
         total=len(points),
         initial=len(keep),
         unit="pt",
+        smoothing=0.0,  # points differ 100x in cost: the mean rate gives the steadier ETA
         desc="sweep",
         disable=not progress,
         dynamic_ncols=True,
