@@ -109,3 +109,18 @@ def test_live_cli_refuses_a_bad_design(capsys, tmp_path):
     assert err.startswith("specta: error: ") and err.count("\n") == 1
     assert main(["view", "--live", "--design", "stiff-reference"]) == 2
     assert "a SPECTA design (not a stiff one)" in capsys.readouterr().err
+
+
+def test_driver_limits_hold_current_and_voltage():
+    sim = LiveSim(DESIGN)
+    sim.set_mode("unit2", "C")
+    sim.set_current("unit2", 100.0)  # far beyond I_nom: the driver clips
+    motor = DESIGN.ct_units[1].motor
+    peak_U = peak_I = 0.0
+    for _ in range(100):
+        sim.step(10)
+        peak_U = max(peak_U, abs(sim.voltage_V[1]))
+        peak_I = max(peak_I, abs(sim.current_A[1]))
+    assert peak_I <= motor.I_nom + 1e-9
+    # One step of lag between the speed the limit used and the speed at the step's end.
+    assert peak_U <= motor.U_max * 1.02

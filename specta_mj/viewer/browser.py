@@ -31,15 +31,9 @@ def launch(playwright):
     return playwright.chromium.launch(executable_path=str(CHROMIUM), args=list(CHROMIUM_ARGS))
 
 
-def dismiss_notifications(page) -> None:
-    """Close viser's toasts (e.g. 'Software WebGL rendering detected')."""
-    from playwright.sync_api import Error
-
-    for button in page.locator(".mantine-Notification-root button").all():
-        try:
-            button.click(timeout=1000)
-        except Error:  # a toast may close by itself meanwhile
-            pass
+def hide_software_webgl_toast(page) -> None:
+    """Hide viser's 'Software WebGL rendering detected' toast (an artefact of headless runs)."""
+    page.add_style_tag(content="#webgl-software-rendering { display: none !important; }")
 
 
 def click_slider(page, fraction: float, index: int = 0) -> None:
@@ -72,7 +66,7 @@ def screenshot(
             if time_fraction is not None:
                 click_slider(page, time_fraction)
                 time.sleep(1.5)
-            dismiss_notifications(page)
+            hide_software_webgl_toast(page)
             time.sleep(0.5)
             page.screenshot(path=str(path))
         finally:

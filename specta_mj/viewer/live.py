@@ -129,7 +129,7 @@ class LiveSim:
             self.locks.apply_all({unit: mode})
 
     def set_current(self, unit: str, current_A: float) -> None:
-        """Command a unit's motor current [A]; clipped to the motor's I_nom when stepping."""
+        """Command a unit's motor current [A]; clipped to the driver's limits when stepping."""
         names_ = [u.name for u in self.units]
         if unit not in names_:
             raise ConfigError("unit", unit, "one of " + ", ".join(names_))
@@ -149,8 +149,14 @@ class LiveSim:
                 + self.load.MgL * np.sin(self.link_target_rad)
             )
             I[-1] = T / (self.n_q * self.design.continuous.motor.k_t)
-        I_nom = np.array([u.motor.I_nom for u in self.units])
-        return np.clip(I, -I_nom, I_nom)
+        # The driver's limits: |I| <= I_nom and |U| <= U_max at the present speed, i.e.
+        # (-U_max - k_t w) / R <= I <= (U_max - k_t w) / R (as cosim.rollout narrows them).
+        w = self.data.qvel[self.motor_dofs]
+        hi = np.array([min(u.motor.I_nom, (u.motor.U_max - u.motor.k_t * wi) / u.motor.R)
+                       for u, wi in zip(self.units, w, strict=True)])  # fmt: skip
+        lo = np.array([max(-u.motor.I_nom, (-u.motor.U_max - u.motor.k_t * wi) / u.motor.R)
+                       for u, wi in zip(self.units, w, strict=True)])  # fmt: skip
+        return np.clip(I, np.minimum(lo, hi), hi)
 
     def step(self, n: int = 1) -> None:
         """Advance ``n`` simulation steps, integrating the live ledger."""
