@@ -145,3 +145,28 @@ def test_recording_rejects_inconsistent_shapes():
         type(rec)(**{**rec.__dict__, "power_W": rec.power_W[:, :2]})
     with pytest.raises(SolutionFormatError, match="not strictly increasing"):
         type(rec)(**{**rec.__dict__, "time_s": rec.time_s[::-1].copy()})
+
+
+def test_overlays_sit_on_the_reference_models_locks(server):
+    from specta_mj import catalog
+    from specta_mj.task import TaskCfg
+    from specta_mj.viewer.scene import lock_sites
+    from specta_mj.viewer.source import model_for
+
+    design = catalog.REFERENCE_SPECTA
+    model = model_for(design, TaskCfg().load)
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    sites = lock_sites(model, ("unit1", "unit2"))
+    for i, u in enumerate(("unit1", "unit2")):
+        drum = data.xpos[model.body(f"{u}/drum").id]
+        motor = data.xpos[model.body(f"{u}/motor").id]
+        pulley = data.xpos[model.body(f"{u}/pulley").id]
+        psi, lam, gamma = sites[i]
+        # Along the shafts (y): motor | psi | drum | gamma | pulley; the pawl under the drum.
+        assert motor[1] < psi[1] < drum[1] < gamma[1] < pulley[1]
+        assert lam[2] < drum[2] and lam[1] == pytest.approx(drum[1])
+    scene = SpectaScene(server, model, ("unit1", "unit2"), np.full(2, 20 * np.pi))
+    assert np.allclose(
+        np.asarray(scene.clutches.batched_positions), sites[:, [0, 2]].reshape(-1, 3)
+    )
