@@ -1,6 +1,6 @@
 """Viewer playback rate: frames per second the server produces and the browser receives.
 
-    python benchmarks/bench_viewer.py [ROLLOUT_LOG.npz] [--seconds 6] [--no-browser]
+    python benchmarks/bench_viewer.py [LOG_OR_SOLUTION] [--seconds 6] [--speed 1] [--no-browser]
 
 Without a log, a synthetic log of the reference design and task (50 s, 2001 frames, the
 shapes of a real rollout) is used. Printed:
@@ -8,11 +8,14 @@ shapes of a real rollout) is used. Printed:
 * ``scene_update_ms``: server time to push one frame (bodies, locks, wind, status panel),
   median over all frames of the log, charts excluded; ``capacity_fps`` = 1000 / that.
 * ``chart_cursor_ms``: time to move the four chart cursors (done at 10 Hz while playing).
-* ``played_fps``: distinct frames the server pushed per second while playing at 10x (so
-  every render tick has a new frame) for ``--seconds``, with a headless chromium connected;
+* ``played_fps``: distinct frames the server pushed per second while playing (``--speed``,
+  default 1x; the reference rollout logs 100 frames per simulated second, more than the
+  60 Hz loop can show) for ``--seconds``, with a headless chromium connected;
   ``browser_fps``: distinct frames the page displayed per second meanwhile (the time
   display, sent in the same batch as the body poses, polled on every animation frame);
   ``browser_raf_fps``: the page's animation-frame rate (software WebGL bounds it here).
+  Both with full rendering (shadows, ambient light) and light rendering (the viewer's
+  "Shadows + ambient light" switch off).
 """
 
 from __future__ import annotations
@@ -55,6 +58,7 @@ def main() -> None:
     ap.add_argument("--no-browser", action="store_true")
     ap.add_argument("--width", type=int, default=1100)
     ap.add_argument("--height", type=int, default=700)
+    ap.add_argument("--speed", type=float, default=1.0, help="playback speed (default 1x)")
     args = ap.parse_args()
     model, rec = _load(args.log)
     server = viser.ViserServer(port=0, verbose=False)
@@ -70,12 +74,26 @@ def main() -> None:
     for k in range(50):
         pb.charts.set_cursor(float(rec.time_s[(k * 37) % rec.n_frames]))
     chart = 1e3 * (time.perf_counter() - t0) / 50
-    print(f"frames_in_log {rec.n_frames}  duration_s {rec.duration_s:.1f}")
+    log_hz = (rec.n_frames - 1) / rec.duration_s
+    print(f"frames_in_log {rec.n_frames}  duration_s {rec.duration_s:.1f}  log_hz {log_hz:.0f}")
     print(f"scene_update_ms {upd:.3f}  capacity_fps {1e3 / upd:.0f}")
     print(f"chart_cursor_ms {chart:.3f}")
     if args.no_browser:
         server.stop()
         return
+    for full in (True, False):
+        scene.set_full_quality(full)
+        played, seen, raf = _browser_run(server, pb, rec, args)
+        label = "full" if full else "light"
+        print(
+            f"[{label} rendering, {args.width}x{args.height}, {args.speed:g}x] "
+            f"played_fps {played:.1f}  browser_fps {seen:.1f}  browser_raf_fps {raf:.1f}"
+        )
+    server.stop()
+
+
+def _browser_run(server, pb, rec, args) -> tuple[float, float, float]:
+    """Play for ``args.seconds`` with a fresh headless page: (played, seen, raf) per second."""
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
@@ -104,8 +122,9 @@ def main() -> None:
 
         pb.show = counting_show
         pb.seek(float(rec.time_s[0]))
-        pb.speed = 10.0
+        pb.speed = args.speed
         pb.set_playing(True)
+        pb._stop.clear()
         loop = threading.Thread(target=pb.run, daemon=True)
         t_start = time.perf_counter()
         loop.start()
@@ -113,12 +132,11 @@ def main() -> None:
         pb.stop()
         loop.join()
         elapsed = time.perf_counter() - t_start
+        pb.show = orig_show
+        pb.set_playing(False)
         n_dom, n_raf = page.evaluate("() => [window.__specta_updates, window.__specta_raf]")
         browser.close()
-    print(f"played_fps {len(shown) / elapsed:.1f}  (playing at 10x, browser connected)")
-    print(f"browser_fps {n_dom / elapsed:.1f}  (distinct frames seen by the page per second)")
-    print(f"browser_raf_fps {n_raf / elapsed:.1f}  (the page's own animation-frame rate)")
-    server.stop()
+    return len(shown) / elapsed, n_dom / elapsed, n_raf / elapsed
 
 
 if __name__ == "__main__":

@@ -259,6 +259,8 @@ class LiveViewer:
             self.speed_dropdown = gui.add_dropdown("Speed", SPEEDS, initial_value="1x")
             self.status = gui.add_html("")
             self.ledger = gui.add_html("")
+        with gui.add_folder("View", expand_by_default=False):
+            self.quality_checkbox = self.scene.add_quality_gui()
         self.mode_inputs: dict[str, viser.GuiDropdownHandle] = {}
         self.current_inputs: dict[str, viser.GuiSliderHandle] = {}
         for u in design.ct_units:

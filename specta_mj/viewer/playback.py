@@ -63,6 +63,8 @@ class Playback:
                 initial_value=self.t_s,
             )
             self.status = server.gui.add_html(self._status())
+        with server.gui.add_folder("View", expand_by_default=False):
+            self.quality_checkbox = scene.add_quality_gui()
         self.charts = None
         if charts:
             with server.gui.add_folder("Charts"):

@@ -25,6 +25,7 @@ import numpy as np
 import trimesh
 import viser
 from mjviser import ViserMujocoScene
+from mjviser.conversions import get_body_name
 
 from specta_mj import names
 
@@ -51,6 +52,8 @@ WIND_BAR_OFFSET_M = (-0.07, 0.0, -0.06)
 """Wind bar foot relative to the unit's drum [m]."""
 UNIT_SPACING_M = 0.14
 """Column spacing for models without SPECTA part names [m]."""
+ENVIRONMENT_INTENSITY = 0.8
+"""Image-based light of the full-quality rendering (mjviser's default)."""
 
 
 def lock_engaged(lock_state: np.ndarray) -> np.ndarray:
@@ -196,7 +199,67 @@ class SpectaScene:
             )
             for i, name in enumerate(self.ct_names)
         ]
+        self.floors = self._own_floors()
+        self.full_quality = True
         self._aim_initial_camera()
+
+    def _own_floors(self) -> list[viser.GridHandle]:
+        """Replace mjviser's grid for each plane geom by one whose shadow can be turned off.
+
+        A scene node added under an existing name replaces it, so the grid keeps the path
+        mjviser gives it (``/fixed_bodies/<body>/<geom>``).
+        """
+        m = self.model
+        floors = []
+        for g in np.flatnonzero(m.geom_type == mujoco.mjtGeom.mjGEOM_PLANE):
+            body = get_body_name(m, int(m.geom_bodyid[g]))
+            geom = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, int(g))
+            floors.append(
+                self.server.scene.add_grid(
+                    f"/fixed_bodies/{body}/{geom}",
+                    infinite_grid=True,
+                    fade_distance=50.0,
+                    shadow_opacity=0.2,
+                    plane_opacity=0.4,
+                    position=m.geom_pos[g],
+                    wxyz=m.geom_quat[g],
+                )
+            )
+        return floors
+
+    def set_full_quality(self, on: bool) -> None:
+        """Shadows and image-based light (on), or plain lighting that software WebGL and
+        small GPUs draw several times faster (off)."""
+        self.full_quality = bool(on)
+        handles = [g.handle for g in self.bodies._mesh_groups]
+        handles += list(self.bodies._fixed_geom_handles.values())
+        with self.server.atomic():
+            for h in handles:
+                h.cast_shadow = self.full_quality
+                h.receive_shadow = self.full_quality
+            for f in self.floors:
+                f.shadow_opacity = 0.2 if self.full_quality else 0.0
+                f.infinite_grid = self.full_quality
+            if self.full_quality:
+                self.server.scene.configure_environment_map(
+                    environment_intensity=ENVIRONMENT_INTENSITY
+                )
+            else:
+                self.server.scene.configure_environment_map(None)
+
+    def add_quality_gui(self) -> viser.GuiCheckboxHandle:
+        """A checkbox for :meth:`set_full_quality` in the current GUI container."""
+        box = self.server.gui.add_checkbox(
+            "Shadows + ambient light",
+            initial_value=self.full_quality,
+            hint="Off draws several times faster without a GPU (software WebGL).",
+        )
+
+        @box.on_update
+        def _(_event) -> None:
+            self.set_full_quality(box.value)
+
+        return box
 
     def _aim_initial_camera(self) -> None:
         """Look at every drawn geom and overlay obliquely from the front (-x, -y), above.
