@@ -95,7 +95,10 @@ def test_gui_offers_only_allowed_states_and_resets():
         live.advance(0.2)
         assert sim.spring_wind_rad()[0] > 0.0
         assert "CHARGING" in live.status.content and "unit1" in live.ledger.content
+        t, *currents = live.charts.handles[0].data
+        assert len(t) >= 2 and currents[0][-1] == pytest.approx(sim.current_A[0])
         live.reset()
+        assert live.charts.t == [0.0]  # the reset state, drawn once
         assert sim.time_s == 0.0 and sim.locks.lock_array().tolist() == [[0, 0, 0]] * 2
         assert sim.current_cmd_A.tolist() == [0.0, 0.0, 0.0]
         assert np.asarray(live.scene.pawls.batched_colors)[0].tolist() == list(RATCHET_RGB)

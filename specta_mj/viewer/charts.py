@@ -109,3 +109,68 @@ def rollout_chart_specs(recording) -> list[ChartSpec]:
         ChartSpec(title="Electrical power U I [W]", values=recording.power_W),
         ChartSpec(title="Cumulative electrical energy [J]", values=recording.energy_J),
     ]
+
+
+class RollingCharts:
+    """uPlot charts of the last ``window`` samples, for live mode (no cursor: now is the end).
+
+    Args:
+        server: The viser server.
+        unit_names: Legend labels, one per column of each sample.
+        titles: One chart per title; :meth:`append` takes one row per chart.
+        window: Samples kept (>= 2).
+    """
+
+    def __init__(
+        self,
+        server: viser.ViserServer,
+        unit_names: tuple[str, ...],
+        titles: tuple[str, ...],
+        window: int = 300,
+    ) -> None:
+        if window < 2:
+            raise ConfigError("window", window, "an integer >= 2")
+        self.window = window
+        self.t: list[float] = []
+        self.rows: list[list[np.ndarray]] = [[] for _ in titles]
+        n = len(unit_names)
+        series = (
+            uplot.Series(label="t [s]"),
+            *(
+                uplot.Series(label=u, stroke=UNIT_COLORS[i % len(UNIT_COLORS)], width=1.5)
+                for i, u in enumerate(unit_names)
+            ),
+        )
+        empty = (np.zeros(2), *(np.zeros(2) for _ in range(n)))
+        self.handles = [
+            server.gui.add_uplot(
+                empty,
+                series,
+                title=title,
+                aspect=2.0,
+                scales={"x": uplot.Scale(time=False)},
+                legend=uplot.Legend(show=True, live=False),
+            )
+            for title in titles
+        ]
+
+    def append(self, t_s: float, values: list[np.ndarray]) -> None:
+        """Add one sample (one (n_units,) row per chart) at time ``t_s`` [s] and redraw."""
+        self.t.append(float(t_s))
+        for rows, v in zip(self.rows, values, strict=True):
+            rows.append(np.asarray(v, dtype=float))
+        if len(self.t) > self.window:
+            del self.t[0]
+            for rows in self.rows:
+                del rows[0]
+        if len(self.t) < 2:
+            return
+        t = np.array(self.t)
+        for h, rows in zip(self.handles, self.rows, strict=True):
+            h.data = (t, *np.array(rows).T)
+
+    def clear(self) -> None:
+        """Forget every sample (after a reset)."""
+        self.t.clear()
+        for rows in self.rows:
+            rows.clear()

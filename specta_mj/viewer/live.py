@@ -32,6 +32,7 @@ from specta_mj.exceptions import ConfigError, SimulationDivergedError
 from specta_mj.locks import LockSwitch, reset_all_offsets
 from specta_mj.mjcf import joint_dof
 from specta_mj.parts import LoadCfg
+from specta_mj.viewer.charts import RollingCharts
 from specta_mj.viewer.gui import status_html
 from specta_mj.viewer.scene import SpectaScene
 from specta_mj.viewer.source import model_for
@@ -40,6 +41,8 @@ MODE_LABELS = {"L": "L locked (0,0,0)", "C": "C charging (1,1,0)", "D": "D conne
 """GUI labels of the allowed lock states, (psi, lambda, gamma)."""
 SPEEDS = ("0.1x", "0.25x", "0.5x", "1x", "2x")
 RENDER_HZ = 30.0
+CHART_PERIOD_S = 0.1
+"""Simulated time between two samples of the live charts (30 s shown) [s]."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -278,6 +281,14 @@ class LiveViewer:
             )
             self.current_inputs[c.name] = self._current_slider(c)
 
+        with gui.add_folder("Charts"):
+            self.charts = RollingCharts(
+                server,
+                tuple(u.name for u in sim.units),
+                ("Motor current [A]", "Electrical power U I [W]", "Cumulative energy [J]"),
+            )
+        self._last_chart_s = -np.inf
+
         @self.run_button.on_click
         def _(_event) -> None:
             self.set_running(not self.running)
@@ -330,8 +341,10 @@ class LiveViewer:
         self.run_button.icon = viser.Icon.PLAYER_PAUSE if running else viser.Icon.PLAYER_PLAY
 
     def reset(self) -> None:
-        """Reset the simulation and the GUI controls to their initial values."""
+        """Reset the simulation, the charts and the GUI controls to their initial values."""
         self.sim.reset()
+        self.charts.clear()
+        self._last_chart_s = -np.inf
         for dd in self.mode_inputs.values():
             dd.value = MODE_LABELS["L"]
         for s in self.current_inputs.values():
@@ -356,6 +369,10 @@ class LiveViewer:
                 sim.energy_J,
             )
             self.ledger.content = ledger_html(sim)
+            if sim.time_s - self._last_chart_s >= CHART_PERIOD_S or sim.time_s < self._last_chart_s:
+                self._last_chart_s = sim.time_s
+                power = sim.current_A * sim.voltage_V
+                self.charts.append(sim.time_s, [sim.current_A, power, sim.energy_J])
 
     def advance(self, wall_dt_s: float) -> None:
         """Simulate ``speed * wall_dt_s`` (at most 0.1 s per call) and render."""
