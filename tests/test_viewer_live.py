@@ -9,7 +9,8 @@ import viser
 from specta_mj import catalog
 from specta_mj.cli import main
 from specta_mj.exceptions import LockStateError
-from specta_mj.viewer.live import MODE_LABELS, LiveSim, LiveViewer
+from specta_mj.viewer.live import MODE_LABELS, LiveViewer
+from specta_mj.viewer.livesim import LiveSim
 from specta_mj.viewer.scene import CLUTCH_RGB, RATCHET_RGB
 
 DESIGN = catalog.REFERENCE_SPECTA
