@@ -18,8 +18,8 @@ import viser
 from specta_mj import catalog
 from specta_mj.design_io import load_design
 from specta_mj.exceptions import SimulationDivergedError
-from specta_mj.viewer.charts import RollingCharts
 from specta_mj.solution import MODE_LOCKS
+from specta_mj.viewer.charts import RollingCharts
 from specta_mj.viewer.gui import MODE_TEXT, status_html
 from specta_mj.viewer.livesim import LiveSim
 from specta_mj.viewer.scene import SpectaScene
