@@ -10,6 +10,7 @@ from test_viewer_fixtures import toy_model, toy_recording
 
 from specta_mj.exceptions import SolutionFormatError
 from specta_mj.viewer.charts import TimeCharts, rollout_chart_specs
+from specta_mj.viewer.layout import lock_engaged
 from specta_mj.viewer.playback import Playback
 from specta_mj.viewer.scene import (
     CLUTCH_OPEN_RGB,
@@ -20,7 +21,6 @@ from specta_mj.viewer.scene import (
     RATCHET_OPEN_RGB,
     RATCHET_RGB,
     SpectaScene,
-    lock_engaged,
 )
 
 
@@ -150,7 +150,7 @@ def test_recording_rejects_inconsistent_shapes():
 def test_overlays_sit_on_the_reference_models_locks(server):
     from specta_mj import catalog
     from specta_mj.task import TaskCfg
-    from specta_mj.viewer.scene import lock_sites
+    from specta_mj.viewer.layout import lock_sites
     from specta_mj.viewer.source import model_for
 
     design = catalog.REFERENCE_SPECTA

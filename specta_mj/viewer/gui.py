@@ -10,8 +10,9 @@ import numpy as np
 import viser
 
 from specta_mj.exceptions import ConfigError
+from specta_mj.viewer.layout import lock_engaged
 from specta_mj.viewer.recording import MODE_OF_LOCKS
-from specta_mj.viewer.scene import CLUTCH_RGB, RATCHET_RGB, lock_engaged
+from specta_mj.viewer.scene import CLUTCH_RGB, RATCHET_RGB
 
 MODE_TEXT = {"L": "LOCKED", "C": "CHARGING", "D": "CONNECTED", "?": "FORBIDDEN"}
 

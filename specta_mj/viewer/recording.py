@@ -12,11 +12,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from specta_mj.exceptions import SolutionFormatError
+from specta_mj.solution import MODE_LOCKS
 
 LOCK_NAMES = ("psi", "lambda", "gamma")
 """Order of the last axis of ``lock_state`` (spec section 1)."""
 
-MODE_OF_LOCKS = {(0, 0, 0): "L", (1, 1, 0): "C", (0, 1, 1): "D"}
+MODE_OF_LOCKS = {locks: mode for mode, locks in MODE_LOCKS.items()}
 """Mode letter of each allowed (psi, lambda, gamma); anything else is forbidden."""
 
 

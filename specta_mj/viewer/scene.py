@@ -12,10 +12,7 @@ is pale, translucent and thinner (clutch) or pulled away from the drum (pawl). E
 spring's wind level is a vertical amber bar beside its drum inside a translucent frame
 whose height is the spring's full length.
 
-Overlays stand where the model draws the parts: the midpoint of the named clutch discs and
-the ratchet pawl of :mod:`specta_mj.mjcf` (``<unit>/psi_disc``, ``<unit>/psi_disc_in``,
-``<unit>/gamma_disc_in``, ``<unit>/gamma_disc_out``, ``<unit>/ratchet_pawl``). A model
-without them (any other MJCF) gets a row of overlay columns beside it.
+Where the overlays stand is :mod:`specta_mj.viewer.layout`'s business.
 """
 
 from __future__ import annotations
@@ -27,7 +24,7 @@ import viser
 from mjviser import ViserMujocoScene
 from mjviser.conversions import get_body_name
 
-from specta_mj import names
+from specta_mj.viewer.layout import drum_positions, lock_engaged, lock_sites
 
 CLUTCH_RGB = (220, 30, 30)
 """Engaged clutch (psi, gamma): red, as in the source drawings."""
@@ -50,62 +47,8 @@ WIND_BAR_SIZE_M = (0.012, 0.012, 0.12)
 """Wind bar footprint and full height (x, y, z) [m] at 100 % wind."""
 WIND_BAR_OFFSET_M = (-0.07, 0.0, -0.06)
 """Wind bar foot relative to the unit's drum [m]."""
-UNIT_SPACING_M = 0.14
-"""Column spacing for models without SPECTA part names [m]."""
 ENVIRONMENT_INTENSITY = 0.8
 """Image-based light of the full-quality rendering (mjviser's default)."""
-
-
-def lock_engaged(lock_state: np.ndarray) -> np.ndarray:
-    """Which locks are engaged, from (..., 3) (psi, lambda, gamma).
-
-    A clutch is engaged at 1; the ratchet ``lambda`` holds the drum at 0 (spec section 1).
-    """
-    s = np.asarray(lock_state)
-    return np.stack([s[..., 0] == 1, s[..., 1] == 0, s[..., 2] == 1], axis=-1)
-
-
-def _geom_pos(model: mujoco.MjModel, data: mujoco.MjData, name: str) -> np.ndarray | None:
-    i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, name)
-    return None if i < 0 else data.geom_xpos[i].copy()
-
-
-def lock_sites(model: mujoco.MjModel, ct_names: tuple[str, ...]) -> np.ndarray:
-    """(n_ct, 3 locks, 3) world positions [m] of psi, lambda, gamma of each CT unit.
-
-    From the named clutch discs and pawl of :mod:`specta_mj.mjcf` at the model's reference
-    pose (they only spin about their own axes); a row layout when they are missing.
-    """
-    data = mujoco.MjData(model)
-    mujoco.mj_kinematics(model, data)
-    sites = []
-    for i, u in enumerate(ct_names):
-        parts = [
-            [_geom_pos(model, data, f"{u}/psi_disc"), _geom_pos(model, data, f"{u}/psi_disc_in")],
-            [_geom_pos(model, data, f"{u}/ratchet_pawl")],
-            [
-                _geom_pos(model, data, f"{u}/gamma_disc_in"),
-                _geom_pos(model, data, f"{u}/gamma_disc_out"),
-            ],
-        ]
-        if all(p is not None for lock in parts for p in lock):
-            sites.append([np.mean(lock, axis=0) for lock in parts])
-        else:
-            base = np.array([-0.25, i * UNIT_SPACING_M, 0.0])
-            sites.append([base + [0, -0.03, 0], base + [0, 0, -0.06], base + [0, 0.03, 0]])
-    return np.array(sites, dtype=float).reshape(len(ct_names), 3, 3)
-
-
-def drum_positions(model: mujoco.MjModel, ct_names: tuple[str, ...]) -> np.ndarray:
-    """(n_ct, 3) drum body positions [m] (the lambda site lifted by 6 cm without a drum)."""
-    data = mujoco.MjData(model)
-    mujoco.mj_kinematics(model, data)
-    sites = lock_sites(model, ct_names)
-    out = []
-    for i, u in enumerate(ct_names):
-        b = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, names.drum(u))
-        out.append(data.xpos[b].copy() if b >= 0 else sites[i, 1] + [0, 0, 0.06])
-    return np.array(out, dtype=float).reshape(len(ct_names), 3)
 
 
 class SpectaScene:
