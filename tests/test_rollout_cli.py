@@ -85,3 +85,18 @@ def test_checked_in_model_can_be_used_and_must_fit(solution_file, tmp_path, caps
     (tmp_path / "mgl12.json").write_text(json.dumps(sol))
     assert main(["rollout", str(tmp_path / "mgl12.json"), "--model", "models/specta.xml"]) == 2
     assert "differs from the model's load" in capsys.readouterr().err
+
+
+def test_divergence_exits_1_and_keeps_the_log(solution_file, tmp_path, capsys):
+    sol = json.loads(solution_file.read_text())
+    k = 50  # interval 50 of the 250-interval grid starts at t = 10 s
+    sol["units"][-1]["current_A"][k] = float("nan")
+    bad = tmp_path / "nan.json"
+    bad.write_text(json.dumps(sol))
+    log_path = tmp_path / "nan.npz"
+    assert main(["rollout", str(bad), "--out", str(log_path)]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("specta: rollout diverged at t = 10.")
+    log = load_rollout_log(log_path)
+    assert log.meta["status"] == "diverged"
+    assert 9.9 < log["time_s"][-1] < 10.2
