@@ -16,7 +16,7 @@ qvel                   (T, nv)         joint speeds [rad/s]
 eq_active              (T, neq) uint8  1 where the equality is engaged (meta equalities)
 lock_state             (T, n_ct, 3) i1 (psi, lambda, gamma) per CT unit
 spring_wind_rad        (T, n_ct)       spring wind angle (0 = fully unwound) [rad]
-current_A              (T, n_units)    motor current [A]
+current_A              (T, n_units)    motor current of the step ending here [A]
 voltage_V              (T, n_units)    terminal voltage ``R I + k_t w`` [V]
 power_W                (T, n_units)    electrical power ``U I`` [W]
 motor_torque_N_m       (T, n_units)    electromagnetic torque ``k_t I`` [N m]
@@ -30,8 +30,10 @@ ledger_json            str             JSON: the loss ledger (``specta_mj.ledger
 
 ``meta_json`` holds ``design`` (design dict), ``design_fingerprint``, ``task`` (task dict),
 ``units``, ``ct_units``, ``joints``, ``equalities``, ``actuators`` (names in model order),
-``dt_s``, ``stride``, ``status`` (``"completed"`` or ``"diverged"``), ``message`` and
-``model_cfg`` (the :class:`~specta_mj.mjcf.ModelCfg` used). A diverged rollout keeps its log
+``dt_s``, ``stride``, ``status`` (``"completed"`` or ``"diverged"``), ``message``,
+``model_cfg`` (the :class:`~specta_mj.mjcf.ModelCfg` used, to rebuild the model with
+:func:`specta_mj.mjcf.build_spec`), ``controller`` and ``summary`` (the figures of
+``specta rollout --json`` without the per-unit list). A diverged rollout keeps its log
 up to the last finite step.
 """
 
