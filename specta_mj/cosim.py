@@ -141,7 +141,8 @@ def _check_solution(sol: Solution, model: mujoco.MjModel | None) -> SpectaDesign
     return design
 
 
-def _index(model, design: SpectaDesign, load) -> ModelIndex:
+def model_index(model, design: SpectaDesign, load) -> ModelIndex:
+    """Where every unit, DOF and equality of ``design`` lives in ``model`` (for the ledger)."""
     A = mujoco.mjtObj.mjOBJ_ACTUATOR
     E = mujoco.mjtObj.mjOBJ_EQUALITY
     units = []
@@ -188,7 +189,9 @@ def _index(model, design: SpectaDesign, load) -> ModelIndex:
     )
 
 
-def _gearboxes(design: SpectaDesign, ix: ModelIndex) -> list[tuple[int, int, float, float, float]]:
+def efficiency_gearboxes(
+    design: SpectaDesign, ix: ModelIndex
+) -> list[tuple[int, int, float, float, float]]:
     """(source dof, apply dof, c, k_fwd, k_back) per lossy gearbox.
 
     Transmitted torque referred to the input side ``T_in = c * qfrc_constraint[source]``;
@@ -270,7 +273,7 @@ def rollout(
     t_steps = np.arange(n_steps) * dt
     plan = controller.plan(ControlContext(sol, t_steps, cfg.model))
     data = mujoco.MjData(model)
-    ix = _index(model, design, load)
+    ix = model_index(model, design, load)
     locks = LockSwitch(model, data, design, cfg.suppress)
 
     hyst = cfg.hysteresis if cfg.hysteresis is not None else sol.options.get("hysteresis")
@@ -285,7 +288,7 @@ def rollout(
 
     _initial_state(model, data, sol, design)
     switch_steps = np.round(np.asarray(plan.switch_times_s) / dt).astype(int)
-    gbs = _gearboxes(design, ix)
+    gbs = efficiency_gearboxes(design, ix)
 
     nq, nv, nu, neq = model.nq, model.nv, model.nu, model.neq
     Q = np.zeros((n_steps + 1, nq))
@@ -427,6 +430,10 @@ class _VoltageLimit:
         hi = np.minimum(self.KI, self.A - self.B * w)
         self.fr[: self.n, 0] = np.minimum(np.maximum(-self.KI, -self.A - self.B * w), hi)
         self.fr[: self.n, 1] = hi
+
+
+_index = model_index  # used by specta_mj.viewer.livesim
+_gearboxes = efficiency_gearboxes  # used by specta_mj.viewer.livesim
 
 
 def _copy_model(model: mujoco.MjModel) -> mujoco.MjModel:
