@@ -276,7 +276,8 @@ def rollout(
     ix = model_index(model, design, load)
     locks = LockSwitch(model, data, design, cfg.suppress)
 
-    hyst = cfg.hysteresis if cfg.hysteresis is not None else sol.options.get("hysteresis")
+    # The solution's assumption (SolveOptions: 0.0 ideal springs; None: each spring's data).
+    hyst = cfg.hysteresis if cfg.hysteresis is not None else sol.options.get("hysteresis", 0.0)
     for u, ui in zip(design.ct_units, ix.units, strict=False):
         h = u.spring.hysteresis if hyst is None else hyst
         model.dof_frictionloss[ui.drum_dof] = h * u.spring.T_spring
@@ -316,6 +317,10 @@ def rollout(
     next_sw = 0
     if len(switch_steps) == 0 or switch_steps[0] != 0:
         raise ConfigError("switch_times_s[0]", plan.switch_times_s[:1], "0 (the initial state)")
+    missing = [u.name for u in design.ct_units if u.name not in plan.switch_modes[0]]
+    if missing:
+        raise ConfigError("switch_modes[0]", sorted(plan.switch_modes[0]),
+                          f"a mode for every CT unit (missing {missing})")  # fmt: skip
     sw_steps = [int(s) for s in switch_steps] + [-1]
     status, message, k_end = "completed", "", n_steps
     wall0, cpu0 = time.perf_counter(), time.process_time()
