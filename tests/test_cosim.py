@@ -95,7 +95,8 @@ class _NanAfter(OcpTracking):
                            switch_modes=p.switch_modes)  # fmt: skip
 
 
-def test_divergence_stops_with_the_sim_time_and_keeps_the_log():
+def test_divergence_stops_with_the_sim_time_and_keeps_the_log(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # MuJoCo writes its warning to MUJOCO_LOG.TXT in the cwd
     res = rollout(hand_solution({"unit1": "DDDDDDDD"}), controller=_NanAfter(2.0))
     assert res.status == "diverged"
     # Found at the next check (every 100 steps = 0.1 s), with the sim time in the message.
