@@ -11,10 +11,12 @@ from test_cosim_fixture import hand_solution
 
 from specta_mj.cli import main
 from specta_mj.exceptions import SolutionFormatError
-
-ROOT = Path(__file__).resolve().parent.parent
 from specta_mj.rollout_log import ARRAY_KEYS, FORMAT_VERSION, load_rollout_log
 from specta_mj.solution import save_solution
+
+ROOT = Path(__file__).resolve().parent.parent
+BENCH = str(ROOT / "scenes/bench_unit1.toml")
+XML = str(ROOT / "models/specta.xml")
 
 
 @pytest.fixture(scope="module")
@@ -61,10 +63,7 @@ def test_missing_and_foreign_files_are_refused(tmp_path, solution_file, capsys):
     (tmp_path / "v99.json").write_text(json.dumps(old))
     assert main(["rollout", str(tmp_path / "v99.json")]) == 2
     assert "format_version = 99, this specta-mj reads version 1" in capsys.readouterr().err
-    assert (
-        main(["rollout", str(solution_file), "--design", str(ROOT / "scenes/bench_unit1.toml")])
-        == 2
-    )
+    assert main(["rollout", str(solution_file), "--design", BENCH]) == 2
     err = capsys.readouterr().err
     assert err.startswith("specta: error: ") and "was solved for design 'specta-reference'" in err
     bad = tmp_path / "bad.xml"
@@ -84,18 +83,12 @@ def test_rollout_log_of_another_version_is_refused(tmp_path):
 
 
 def test_checked_in_model_can_be_used_and_must_fit(solution_file, tmp_path, capsys):
-    assert (
-        main(["rollout", str(solution_file), "--model", str(ROOT / "models/specta.xml"), "--json"])
-        == 0
-    )
+    assert main(["rollout", str(solution_file), "--model", XML, "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["status"] == "completed"
     sol = json.loads(solution_file.read_text())
     sol["task"]["load"]["MgL"] = 12.0
     (tmp_path / "mgl12.json").write_text(json.dumps(sol))
-    assert (
-        main(["rollout", str(tmp_path / "mgl12.json"), "--model", str(ROOT / "models/specta.xml")])
-        == 2
-    )
+    assert main(["rollout", str(tmp_path / "mgl12.json"), "--model", XML]) == 2
     assert "differs from the model's load" in capsys.readouterr().err
 
 
