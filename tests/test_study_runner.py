@@ -148,3 +148,13 @@ def test_kill_9_mid_sweep_then_resume_equals_uninterrupted(tmp_path):
     assert all(p.name.startswith(".") for p in root.glob("**/*.tmp"))
     _run(tmp_path / "straight", workers=0)
     assert_same_table(load_results(root), load_results(tmp_path / "straight"))
+
+
+def test_time_budget_interrupts_python_level_work():
+    from specta_mj.study.point import PointTimeoutError, _time_budget
+
+    with pytest.raises(PointTimeoutError, match=r"^no result within 0.05 s \(--point-timeout\)$"):
+        with _time_budget(0.05):
+            time.sleep(30)
+    with _time_budget(None):  # no budget: nothing armed
+        time.sleep(0.01)

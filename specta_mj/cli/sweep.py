@@ -41,6 +41,13 @@ def register(subparsers) -> None:
         "--rising-region", action="store_true", help="springs may use their rising region"
     )
     p.add_argument("--no-recuperation", action="store_true", help="clamp negative power at zero")
+    p.add_argument(
+        "--point-timeout",
+        type=float,
+        default=None,
+        metavar="S",
+        help="give up a point's SPECTA solve after S seconds (stored as status timeout)",
+    )
     p.add_argument("--retry-failed", action="store_true", help="recompute stored failed points")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -66,6 +73,7 @@ def config_from_args(args: argparse.Namespace):
             "recuperation": not args.no_recuperation,
         },
         rollout=args.rollout,
+        timeout_s=args.point_timeout,
     )
 
 

@@ -13,6 +13,7 @@ import itertools
 import json
 from dataclasses import dataclass, field
 
+from specta_mj import validate as v
 from specta_mj.design import SpectaDesign, StiffDesign
 from specta_mj.design_io import load_design, with_override
 from specta_mj.exceptions import ConfigError, UnknownNameError
@@ -51,8 +52,12 @@ class SweepCfg:
     """Other :class:`~specta_mj.ocp.options.SolveOptions` fields (N1, N2, method, ...)."""
     rollout: bool = False
     """Also check each schedule in the MuJoCo co-simulation."""
+    timeout_s: float | None = None
+    """Give up a point's SPECTA solve after this long [s] (status ``timeout``); None: never."""
 
     def __post_init__(self) -> None:
+        if self.timeout_s is not None:
+            v.positive("--point-timeout", self.timeout_s)
         if "hysteresis" in self.options:
             raise ConfigError("options.hysteresis", self.options["hysteresis"], "a sweep axis")
         paths = [p for p, _ in self.overrides]
@@ -82,6 +87,7 @@ class SweepCfg:
             "stiff": self.stiff,
             "options": dict(self.options),
             "rollout": self.rollout,
+            "timeout_s": self.timeout_s,
         }
 
 
@@ -99,6 +105,8 @@ class PointSpec:
     options: dict
     """Keyword arguments of :class:`~specta_mj.ocp.options.SolveOptions`."""
     rollout: bool = False
+    timeout_s: float | None = None
+    """Time budget of the SPECTA solve [s] (a run setting, not part of the key)."""
 
 
 def point_key(
@@ -192,6 +200,7 @@ def expand(cfg: SweepCfg) -> list[PointSpec]:
                         task=task,
                         options=options,
                         rollout=cfg.rollout,
+                        timeout_s=cfg.timeout_s,
                     )
                 )
     seen: dict[str, dict] = {}

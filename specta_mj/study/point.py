@@ -15,11 +15,13 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import socket
 import threading
 import time
 import traceback
 from collections import OrderedDict
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -123,6 +125,33 @@ def _reason(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {exc}{where}"
 
 
+class PointTimeoutError(Exception):
+    """The point ran past its time budget (``--point-timeout``)."""
+
+
+@contextmanager
+def _time_budget(seconds: float | None):
+    """Raise PointTimeoutError in this thread after ``seconds`` (main thread only: SIGALRM).
+
+    The OCP is a sequence of NLP solves called from Python, so the timeout lands at the
+    next return to Python, i.e. at most one NLP late.
+    """
+    if not seconds or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def on_alarm(signum, frame):
+        raise PointTimeoutError(f"no result within {seconds:g} s (--point-timeout)")
+
+    old = signal.signal(signal.SIGALRM, on_alarm)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+
+
 def run_point(spec: PointSpec) -> PointOutcome:
     """Solve SPECTA and the stiff equivalent at one point (never raises for the point)."""
     t0 = time.perf_counter()
@@ -130,7 +159,9 @@ def run_point(spec: PointSpec) -> PointOutcome:
     solution = None
     try:
         rec.update(stiff_columns(spec))
-        sol = _solver(spec).solve(spec.task)
+        solver = _solver(spec)  # building it is not charged to the point's budget
+        with _time_budget(spec.timeout_s):
+            sol = solver.solve(spec.task)
         rec["status"], rec["message"] = sol.status, sol.message
         rec["solve_time_s"], rec["nlp_count"] = sol.solve_time_s, sol.nlp_count
         if sol.ok:
@@ -144,6 +175,9 @@ def run_point(spec: PointSpec) -> PointOutcome:
                 rec.update(rollout_columns(sol))
     except TaskBeyondLimitsError as e:
         rec["status"], rec["message"] = "beyond_limits", str(e)
+    except PointTimeoutError as e:
+        rec["status"], rec["message"] = "timeout", str(e)
+        _local.solvers = None  # interrupted mid-solve: do not reuse that solver
     except Exception as e:  # a point must never stop the sweep; the reason is stored
         rec["status"], rec["message"] = "error", _reason(e)
     _gains(rec)
