@@ -573,6 +573,7 @@ def _finish(sol, design, model, cfg, plan, ix, tr, led, seg_rows, lock_hist, swi
         "qpos_rebuild_err_rad": led["qpos_rebuild_err_rad"],
         "switches": switches,
         "max_steady_slip_rad": max(slip.values(), default=0.0),
+        "clutch_torque_max_N_m": _clutch_torques(tr, ix),
         "steady_slip_rad": slip,
         "units": units_summary,
         "wall_s": wall,
@@ -607,3 +608,16 @@ def _finish(sol, design, model, cfg, plan, ix, tr, led, seg_rows, lock_hist, swi
     log = RolloutLog(arrays=arrays, meta=meta, ledger=led)
     return RolloutResult(log=log, ledger=led, summary=summary, status=status, message=message,
                          trace=tr if keep_trace else None)  # fmt: skip
+
+
+def _clutch_torques(tr: Trace, ix: ModelIndex) -> dict[str, float]:
+    """Peak torque each clutch transmitted, on its drum side [N m] (the drum is joint 2).
+
+    Clutches are rigid equalities: compare with the holding torque (2.83 N m, spec 4).
+    """
+    out = {}
+    for e, name in enumerate(ix.eq_names):
+        if name.endswith("/psi") or name.endswith("/gamma"):
+            f = tr.eq_force[:, e]
+            out[name] = float(np.max(np.abs(ix.eq_c1[e] * f))) if len(f) else 0.0
+    return out

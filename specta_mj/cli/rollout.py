@@ -151,6 +151,7 @@ def format_report(s: dict, led: dict) -> str:
         f"  link tracking: RMS {s['tracking_rms_deg']:.4f} deg, "
         f"max {s['tracking_max_deg']:.4f} deg",
         f"  lock switches: {s['switches']}; steady clutch slip max "
-        f"{s['max_steady_slip_rad']:.2e} rad",
+        f"{s['max_steady_slip_rad']:.2e} rad; peak clutch torque "
+        f"{max(s['clutch_torque_max_N_m'].values(), default=0.0):.3f} N m",
     ]
     return "\n".join(lines)
