@@ -15,7 +15,9 @@ shapes of a real rollout) is used. Printed:
   display, sent in the same batch as the body poses, polled on every animation frame);
   ``browser_raf_fps``: the page's animation-frame rate (software WebGL bounds it here).
   Both with full rendering (shadows, ambient light) and light rendering (the viewer's
-  "Shadows + ambient light" switch off).
+  "Shadows + ambient light" switch off), after a baseline: the same browser's frame rate
+  for a bare viser scene with one box moved at 60 Hz (what this machine's software WebGL
+  can draw at all).
 """
 
 from __future__ import annotations
@@ -81,6 +83,8 @@ def main() -> None:
     if args.no_browser:
         server.stop()
         return
+    print(f"[baseline: one moving box, {args.width}x{args.height}] "
+          f"browser_raf_fps {_baseline_box_raf(args):.1f}")  # fmt: skip
     for full in (True, False):
         scene.set_full_quality(full)
         played, seen, raf = _browser_run(server, pb, rec, args)
@@ -90,6 +94,43 @@ def main() -> None:
             f"played_fps {played:.1f}  browser_fps {seen:.1f}  browser_raf_fps {raf:.1f}"
         )
     server.stop()
+
+
+def _baseline_box_raf(args) -> float:
+    """The same browser's frame rate for a bare viser scene: one box moved at 60 Hz."""
+    from playwright.sync_api import sync_playwright
+
+    server = viser.ViserServer(port=0, verbose=False)
+    box = server.scene.add_box("/box", dimensions=(0.2, 0.2, 0.2))
+    stop = threading.Event()
+
+    def move() -> None:
+        k = 0
+        while not stop.wait(1 / 60):
+            box.position = (0.3 * np.sin(0.05 * k), 0.0, 0.0)
+            k += 1
+
+    with sync_playwright() as p:
+        browser = chromium.launch(p)
+        page = browser.new_page(viewport={"width": args.width, "height": args.height})
+        page.goto(f"http://127.0.0.1:{server.get_port()}/")
+        page.wait_for_selector("canvas", timeout=30_000)
+        time.sleep(2.0)
+        mover = threading.Thread(target=move, daemon=True)
+        mover.start()
+        page.evaluate(
+            "() => { window.__n = 0; const f = () => { window.__n += 1; "
+            "requestAnimationFrame(f); }; requestAnimationFrame(f); }"
+        )
+        t0 = time.perf_counter()
+        time.sleep(args.seconds)
+        n = page.evaluate("() => window.__n")
+        rate = n / (time.perf_counter() - t0)
+        stop.set()
+        mover.join()
+        browser.close()
+    server.stop()
+    return rate
 
 
 def _browser_run(server, pb, rec, args) -> tuple[float, float, float]:

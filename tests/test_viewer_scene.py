@@ -175,10 +175,12 @@ def test_overlays_sit_on_the_reference_models_locks(server):
 def test_quality_switch_turns_shadows_and_ambient_light_off(server):
     scene, rec = _scene(server)
     pb = Playback(server, scene, rec, charts=False)
-    assert len(scene.floors) == 1 and scene.floors[0].shadow_opacity > 0
+    (grid,) = scene.floors
+    assert grid.visible
     pb.quality_checkbox.value = False
     assert not scene.full_quality
     assert all(not g.handle.cast_shadow for g in scene.bodies._mesh_groups)
-    assert scene.floors[0].shadow_opacity == 0.0 and not scene.floors[0].infinite_grid
+    assert not grid.visible
     pb.quality_checkbox.value = True
     assert all(g.handle.cast_shadow for g in scene.bodies._mesh_groups)
+    assert grid.visible

@@ -147,10 +147,10 @@ class SpectaScene:
         self._aim_initial_camera()
 
     def _own_floors(self) -> list[viser.GridHandle]:
-        """Replace mjviser's grid for each plane geom by one whose shadow can be turned off.
+        """mjviser's grid of each plane geom, re-added so that it can be hidden.
 
         A scene node added under an existing name replaces it, so the grid keeps the path
-        mjviser gives it (``/fixed_bodies/<body>/<geom>``).
+        mjviser gives it (``/fixed_bodies/<body>/<geom>``) and its look.
         """
         m = self.model
         floors = []
@@ -171,8 +171,9 @@ class SpectaScene:
         return floors
 
     def set_full_quality(self, on: bool) -> None:
-        """Shadows and image-based light (on), or plain lighting that software WebGL and
-        small GPUs draw several times faster (off)."""
+        """Shadows, image-based light and the grid floor (on), or plain lighting and no
+        floor, which software WebGL draws about three times faster (off): filling the
+        screen with a lit floor is what costs most without a GPU."""
         self.full_quality = bool(on)
         handles = [g.handle for g in self.bodies._mesh_groups]
         handles += list(self.bodies._fixed_geom_handles.values())
@@ -180,9 +181,8 @@ class SpectaScene:
             for h in handles:
                 h.cast_shadow = self.full_quality
                 h.receive_shadow = self.full_quality
-            for f in self.floors:
-                f.shadow_opacity = 0.2 if self.full_quality else 0.0
-                f.infinite_grid = self.full_quality
+            for grid in self.floors:
+                grid.visible = self.full_quality
             if self.full_quality:
                 self.server.scene.configure_environment_map(
                     environment_intensity=ENVIRONMENT_INTENSITY
@@ -195,7 +195,7 @@ class SpectaScene:
         box = self.server.gui.add_checkbox(
             "Shadows + ambient light",
             initial_value=self.full_quality,
-            hint="Off draws several times faster without a GPU (software WebGL).",
+            hint="Off: no shadows, ambient light or floor; several times faster without a GPU.",
         )
 
         @box.on_update
