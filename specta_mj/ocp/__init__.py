@@ -7,6 +7,6 @@ N1 nodes. See :mod:`specta_mj.ocp.discretization` and :mod:`specta_mj.ocp.bnb`.
 """
 
 from specta_mj.ocp.options import SolveOptions
-from specta_mj.ocp.solve import OcpSolver, solve
+from specta_mj.ocp.solver import OcpSolver, solve
 
 __all__ = ["OcpSolver", "SolveOptions", "solve"]

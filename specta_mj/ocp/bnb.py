@@ -13,7 +13,8 @@ schedules are grouped by their connected pattern; a group's value is bounded bel
 :func:`~specta_mj.ocp.schedules.unit_schedules`' bounds until its schedules are solved
 (lazily, cheapest bound first). The combination of groups with the lowest total bound is
 refined until every group in it is exact; that combination is optimal (up to the NLPs'
-local optimality and the bound margin).
+local optimality, the gap and the smoothing allowance of
+:mod:`specta_mj.ocp.schedules`).
 """
 
 from __future__ import annotations
@@ -79,6 +80,7 @@ class _Group:
     """The schedules of one unit sharing one connected pattern."""
 
     items: list[ScheduleInfo]
+    gap_J: float = 0.0
     next: int = 0
     best_J: float = np.inf
     best: str | None = None
@@ -90,7 +92,9 @@ class _Group:
 
     @property
     def exact(self) -> bool:
-        return self.next >= len(self.items) or self.best_J <= self.items[self.next].lower_bound_J
+        if self.next >= len(self.items):
+            return True
+        return self.best_J <= self.items[self.next].lower_bound_J + self.gap_J
 
 
 @dataclass
@@ -111,6 +115,7 @@ def branch_and_bound(
     table: np.ndarray,
     spaces: list[list[ScheduleInfo]],
     solve_unit,
+    gap_J: float = 0.0,
     max_iterations: int = 100_000,
 ) -> SearchResult:
     """Best-first search for the cheapest combination of unit schedules.
@@ -132,7 +137,9 @@ def branch_and_bound(
             by_mask.setdefault(info.connected_mask, []).append(info)
         keys = sorted(by_mask)
         masks.append(np.array(keys, dtype=np.int64))
-        groups.append([_Group(sorted(by_mask[k], key=lambda s: s.lower_bound_J)) for k in keys])
+        groups.append(
+            [_Group(sorted(by_mask[k], key=lambda s: s.lower_bound_J), gap_J) for k in keys]
+        )
 
     S = table.shape[0]
     # continuous-unit energy for every combination of patterns, shape (P_1, ..., P_n)

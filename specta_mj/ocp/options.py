@@ -34,12 +34,15 @@ class SolveOptions:
     method: str = "bnb"
     """``"bnb"``: branch and bound over mode sequences, each leaf a fixed-schedule NLP
     (IPOPT); ``"bonmin"``: casadi's bonmin on the MINLP."""
-    eps_power_W: float = 1e-3
+    eps_power_W: float = 1e-2
     """Smoothing of the efficiency direction switch, ``tanh(P / eps)`` [W]."""
-    eps_rate_rad_s: float = 1e-3
+    eps_rate_rad_s: float = 1e-2
     """Smoothing of sign(d theta/dt) in the spring hysteresis [rad/s]."""
     tol: float = 1e-8
     """IPOPT tolerance."""
+    gap_J: float = 0.01
+    """Branch-and-bound optimality gap per CT unit: a unit's schedule is accepted once no
+    untried schedule's lower bound is more than this below it [J]."""
 
     def __post_init__(self) -> None:
         if not isinstance(self.N1, int) or self.N1 < 10:
@@ -55,6 +58,7 @@ class SolveOptions:
         v.positive("eps_power_W", self.eps_power_W)
         v.positive("eps_rate_rad_s", self.eps_rate_rad_s)
         v.positive("tol", self.tol)
+        v.non_negative("gap_J", self.gap_J)
 
     def as_dict(self) -> dict:
         """JSON-ready dict."""

@@ -10,18 +10,22 @@ of admissible winds propagated backwards.
 The lower bound :func:`schedule_lower_bound` on a unit's electrical energy for a schedule
 adds, over its charging segments:
 
-* the holding copper loss: by Cauchy-Schwarz ``sum h R I^2 >= R (sum h I)^2 / tau``, and
-  ``sum h k_t I`` is at least the spring's impulse on the motor minus what rotor inertia and
-  friction can account for;
+* the copper and friction loss of each charging segment: with ``D`` the wind change in it
+  (the motor turns ``n D``), ``sum h k_t I >= c + nu n D`` where ``c = tau T_min / (n C_max)
+  - J w_max`` is the spring's impulse on the motor less what rotor inertia can supply, so by
+  Cauchy-Schwarz ``R sum h I^2 + nu sum h w^2 >= R ((c + nu n D)^+ / k_t)^2 / tau
+  + nu (n D)^2 / tau``, minimised over the wind changes that segment admits (from the
+  reachable and completable wind intervals at its ends);
 * the spring work through the gearbox: winding costs at least ``T_s (1 + h) / eta`` per rad,
   unwinding returns at most ``T_s (1 - h) eta`` per rad, and the total winding done by the
   motor is at least the minimum over feasible wind levels (a greedy nearest-point policy,
   optimal for this 1-D problem);
-* the motor friction of that winding: ``sum h nu w^2 >= nu (n V)^2 / tau_C`` (Cauchy-Schwarz
-  again), with ``V`` the least total wind travel and ``tau_C`` the time spent charging.
 
-A small margin covers the efficiency smoothing (``eps_power_W``), under which the NLP's
-gearbox loss is slightly below the exact law.
+The bounds are for the exact efficiency law. The NLP smooths it (``eps_power_W``): its
+gearbox loss ``P (eta^-tanh(P/eps) - 1)`` falls short of the exact one by at most
+``0.23 eps`` W, so a smoothed NLP may come in below a bound by up to
+:func:`smoothing_allowance_J` (0.016 J per charging segment at the defaults); that, with the
+search's gap, is the tolerance of the optimality claim.
 """
 
 from __future__ import annotations
@@ -34,8 +38,13 @@ import numpy as np
 from specta_mj.design import CTUnitCfg
 from specta_mj.ocp.discretization import SpringModel
 
-BOUND_MARGIN_J = 0.05
-"""Allowance for the efficiency smoothing in the lower bounds [J]."""
+SMOOTHING_SHORTFALL = 0.25
+"""Largest shortfall of the smoothed gearbox loss, in units of ``eps_power_W`` [W/W]."""
+
+
+def smoothing_allowance_J(eps_power_W: float, charging_time_s: float) -> float:
+    """How far a smoothed NLP's energy may undercut the exact-law bounds [J]."""
+    return SMOOTHING_SHORTFALL * eps_power_W * charging_time_s
 
 
 @dataclass(frozen=True)
@@ -47,6 +56,10 @@ class ScheduleInfo:
     """Bit j set when the unit is connected (D) in segment j."""
     lower_bound_J: float
     """Valid lower bound of the unit's electrical energy under this schedule."""
+    problem_key: tuple = ()
+    """Schedules with equal keys pose the same problem to the unit's own motor: the same
+    charging segments and, between them, runs with the same admissible entry winds and net
+    wind shift (e.g. ``D`` and ``L`` while the link stands still). Their energies are equal."""
 
 
 def segment_nodes(seg: np.ndarray, n_segments: int) -> list[np.ndarray]:
@@ -84,12 +97,20 @@ def unit_schedules(
     T_s = sp.T_spring
     hyst = spring.hysteresis
     T_static_min = T_s * (0.0 if spring.rising_region else 1.0)
-    impulse_min = (
-        tau * T_static_min * (1 - hyst) * gb.eta / gb.n
-        - unit.J_motor_side * m.w_max
-        - m.nu * gb.n * (hi - lo)
-    )
-    hold_J = m.R * (np.maximum(impulse_min, 0.0) / m.k_t) ** 2 / tau
+    impulse_min = tau * T_static_min * (1 - hyst) * gb.eta / gb.n - unit.J_motor_side * m.w_max
+
+    def copper_friction_J(j: int, d_lo: float, d_hi: float) -> float:
+        """Least copper + friction loss of charging segment j over wind changes [d_lo, d_hi]."""
+        c, t, n = impulse_min[j], tau[j], gb.n
+
+        def q(d):
+            return (m.R * (max(c + m.nu * n * d, 0.0) / m.k_t) ** 2 + m.nu * (n * d) ** 2) / t
+
+        # convex in d: the stationary point (on the branch c + nu n d > 0), clipped
+        d_star = -m.R * c / (n * (m.k_t**2 + m.R * m.nu)) if c > 0 else 0.0
+        if c > 0 and c + m.nu * n * d_star < 0:
+            d_star = 0.0
+        return q(min(max(d_star, d_lo), d_hi))
     wind_cost = T_s * (1 + hyst) / gb.eta if not spring.rising_region else 0.0
     wind_return = T_s * (1 - hyst) * gb.eta
 
@@ -99,27 +120,41 @@ def unit_schedules(
         info = _evaluate(sched, windows, lo, hi)
         if info is None:
             continue
-        up, net = info
-        charging = [j for j, c in enumerate(sched) if c == "C"]
-        bound = sum(hold_J[j] for j in charging)
-        if charging:
+        up, net, ranges = info
+        bound = sum(copper_friction_J(j, *ranges[j]) for j in ranges)
+        if ranges:
             # total winding by the motor 'up', unwinding up - net; cost >= a up - b (up - net)
             bound += wind_cost * up - wind_return * (up - net)
-            travel = 2 * up - net
-            bound += m.nu * (gb.n * travel) ** 2 / sum(tau[j] for j in charging)
-            bound -= BOUND_MARGIN_J
         mask = sum(1 << j for j, c in enumerate(sched) if c == "D")
-        out.append(ScheduleInfo("".join(sched), mask, max(bound, 0.0) if "C" not in sched else bound))
+        out.append(ScheduleInfo("".join(sched), mask, bound, _problem_key(sched, windows, lo, hi)))
     out.sort(key=lambda s: (s.schedule != "L" * n_segments, s.lower_bound_J))
     return out
+
+
+def _problem_key(sched, windows, lo: float, hi: float) -> tuple:
+    """Charging positions plus, per run between them, (entry interval, net shift)."""
+    key: list = []
+    a, b, shift = lo, hi, 0.0
+    for j, c in enumerate(sched):
+        if c == "C":
+            key.append((round(a, 9), round(b, 9), round(shift, 9)))
+            key.append(("C", j))
+            a, b, shift = lo, hi, 0.0
+        elif c == "D":
+            w_lo, w_hi, s = windows[j]
+            a, b = max(a, w_lo - shift), min(b, w_hi - shift)
+            shift += s
+    key.append((round(a, 9), round(b, 9), round(shift, 9)))
+    return tuple(key)
 
 
 def _evaluate(sched, windows, lo, hi):
     """Feasibility and minimum motor winding of a schedule, or None if infeasible.
 
     Returns:
-        ``(up, net)``: the least total winding the motor must do over charging segments, and
-        the net wind change charging segments must make (``= - sum of connected shifts``).
+        ``(up, net, ranges)``: the least total winding the motor must do over charging
+        segments, the net wind change charging segments must make (``= - sum of connected
+        shifts``), and for each charging segment ``j`` the range of wind changes it admits.
     """
     S = len(sched)
     # backward: admissible winds at the start of each segment, as [a, b] intervals
@@ -141,6 +176,17 @@ def _evaluate(sched, windows, lo, hi):
     a, b = feas[0]
     if not (a - 1e-12 <= lo <= b + 1e-12):
         return None
+    # forward: winds reachable at the start of each segment (and completable)
+    ranges = {}
+    r_lo = r_hi = lo
+    for j, c in enumerate(sched):
+        r_lo, r_hi = max(r_lo, feas[j][0]), min(r_hi, feas[j][1])
+        if c == "C":
+            x_lo, x_hi = feas[j + 1]
+            ranges[j] = (x_lo - r_hi, x_hi - r_lo)
+            r_lo, r_hi = x_lo, x_hi
+        elif c == "D":
+            r_lo, r_hi = r_lo + windows[j][2], r_hi + windows[j][2]
     w, up, net = lo, 0.0, 0.0
     for j, c in enumerate(sched):
         if c == "C":
@@ -151,4 +197,4 @@ def _evaluate(sched, windows, lo, hi):
             w = target
         elif c == "D":
             w += windows[j][2]
-    return up, net
+    return up, net, ranges

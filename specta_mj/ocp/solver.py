@@ -78,30 +78,54 @@ class OcpSolver:
             for i, u in enumerate(self.design.ct_units)
         ]
         table = continuous_table(self.design, opt, nlp.springs, params, nlp.seg)
+        keys = {(i, info.schedule): info.problem_key for i, sp in enumerate(spaces) for info in sp}
+        memo: dict = {}
 
         def solve_unit(i: int, schedule: str):
-            if set(schedule) == {"L"}:
+            if "C" not in schedule:  # motor never coupled: it rests, no current, no energy
                 return 0.0, None, ""
-            un = self.unit_nlp(i)
-            box = mode_box([schedule if k == i else "L" * opt.N2 for k in range(n_ct)], n_ct, opt.N2)
-            r = un.solve(params, *un.mode_bounds(box, box))
-            if not r.success:
-                return np.inf, None, r.status if "Infeasible" not in r.status else ""
-            return r.objective_J, r, ""
+            key = (i, keys[(i, schedule)])
+            if key not in memo:
+                un = self.unit_nlp(i)
+                scheds = [schedule if k == i else "L" * opt.N2 for k in range(n_ct)]
+                box = mode_box(scheds, n_ct, opt.N2)
+                r = un.solve(params, *un.mode_bounds(box, box))
+                self._nlp_solves += 1
+                if not r.success:
+                    memo[key] = (np.inf, None, r.status if "Infeasible" not in r.status else "")
+                else:
+                    memo[key] = (r.objective_J, r, "")
+            return memo[key]
 
-        return branch_and_bound(table, spaces, solve_unit)
+        return branch_and_bound(table, spaces, solve_unit, gap_J=opt.gap_J)
 
-    def _warm_start(self, result: SearchResult, params) -> np.ndarray:
-        nlp = self.joint
-        x0 = nlp.initial_guess(params)
-        for i, r in result.unit_solutions.items():
+    def _assemble(self, result: SearchResult, params, schedules: list[str]) -> np.ndarray:
+        """Joint solution vector from the units' own solutions (exact: the problem separates).
+
+        A unit without charging segments rests; its wind follows the connected segments.
+        """
+        nlp, opt = self.joint, self.options
+        N = opt.N1
+        h, w_axis = float(params[0]), params[1 : 1 + N]
+        w_axis_bar = 0.5 * (w_axis[1:] + w_axis[:-1])
+        x = nlp.initial_guess(params)
+        box = mode_box(schedules, len(self.design.ct_units), opt.N2)
+        for i in range(len(self.design.ct_units)):
+            x[nlp.layout.offsets[f"cC{i}"]] = box[i, :, 0]
+            x[nlp.layout.offsets[f"cD{i}"]] = box[i, :, 1]
+            r = result.unit_solutions.get(i)
             if r is None:
+                cD = nlp.M @ box[i, :, 1]
+                th0 = nlp.springs[i].wind_min_rad
+                x[nlp.layout.offsets[f"th{i}"]] = th0 + np.concatenate(
+                    [[0.0], np.cumsum(-h * cD * w_axis_bar)]
+                )
                 continue
             un = self.unit_nlp(i)
             for key in (f"w{i}", f"th{i}", f"I{i}", f"p{i}"):
                 if key in un.layout.offsets and key in nlp.layout.offsets:
-                    x0[nlp.layout.offsets[key]] = r.x[un.layout.offsets[key]]
-        return x0
+                    x[nlp.layout.offsets[key]] = r.x[un.layout.offsets[key]]
+        return x
 
     # -- public ---------------------------------------------------------------------------
 
@@ -132,8 +156,9 @@ class OcpSolver:
                                   base, t_start, nlp_count)  # fmt: skip
             x0 = None
         else:
+            self._nlp_solves = 0
             result = self._search(params, profile)
-            nlp_count = result.nlp_count
+            nlp_count = self._nlp_solves
             if not result.schedules:
                 return self._fail(
                     "infeasible",
@@ -141,14 +166,21 @@ class OcpSolver:
                     base, t_start, nlp_count,
                 )  # fmt: skip
             schedules = result.schedules
-            x0 = self._warm_start(result, params)
+            x0 = self._assemble(result, params, schedules)
 
-        box = mode_box(schedules, n_ct, opt.N2)
-        r = self.joint.solve(params, *self.joint.mode_bounds(box, box), x0=x0)
-        nlp_count += 1
-        if not r.success:
-            return self._fail("failed", f"final NLP: IPOPT {r.status}", base, t_start, nlp_count)
-        units, og, totals = evaluate(self.joint, r.x, params, profile, schedules)
+        x = x0
+        if x0 is None or opt.rising_region:
+            # bonmin's schedule, or a rising region (the units do not separate exactly):
+            # solve the joint fixed-schedule NLP
+            box = mode_box(schedules, n_ct, opt.N2)
+            r = self.joint.solve(params, *self.joint.mode_bounds(box, box), x0=x0)
+            nlp_count += 1
+            if not r.success:
+                return self._fail(
+                    "failed", f"final NLP: IPOPT {r.status}", base, t_start, nlp_count
+                )
+            x = r.x
+        units, og, totals = evaluate(self.joint, x, params, profile, schedules)
         message = "optimal schedule by branch and bound" if opt.method == "bnb" else "bonmin"
         if opt.method == "bnb" and opt.rising_region:
             message += (
