@@ -118,12 +118,28 @@ def _check_solution(sol: Solution, model: mujoco.MjModel | None) -> SpectaDesign
         raise SolutionFormatError(f"solution status is {sol.status!r} ({sol.message}); only "
                                   "an optimal solution can be rolled out")  # fmt: skip
     n_seg = len(sol.segment_edges_s) - 1
-    for u in design.ct_units:
-        sched = sol.unit(u.name).schedule
-        if len(sched) != n_seg:
-            raise SolutionFormatError(
-                f"{u.name}: schedule {sched!r} has {len(sched)} letters for {n_seg} segments"
-            )
+    n1 = len(sol.t)
+    for cfg_u in (*design.ct_units, design.continuous):
+        try:
+            u = sol.unit(cfg_u.name)
+        except KeyError:
+            raise SolutionFormatError(f"the solution has no unit {cfg_u.name!r}") from None
+        sizes = {
+            "current_A": (u.current_A, n1 - 1),
+            "motor_speed_rad_s": (u.motor_speed_rad_s, n1),
+            "motor_angle_rad": (u.motor_angle_rad, n1),
+        }
+        if cfg_u in design.ct_units:
+            sizes["spring_wind_rad"] = (u.spring_wind_rad, n1)
+            if len(u.schedule) != n_seg:
+                raise SolutionFormatError(
+                    f"{u.name}: schedule {u.schedule!r} has "
+                    f"{len(u.schedule)} letters for {n_seg} segments"
+                )
+        for key, (arr, size) in sizes.items():
+            if arr is None or len(arr) != size:
+                got = None if arr is None else len(arr)
+                raise SolutionFormatError(f"{u.name}.{key} has {got} values, expected {size}")
     if model is not None:
         fp = model_text(model, FINGERPRINT_TEXT)
         if fp != design.fingerprint():

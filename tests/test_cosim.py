@@ -156,3 +156,10 @@ def test_suppressed_clutch_on_an_ocp_solution(ocp_solutions):
     dw = np.abs(bad.log["spring_wind_rad"][:, i] - ok.log["spring_wind_rad"][:, i])
     assert np.max(dw) > 1.0
     assert bad.summary["ledger_residual_rel"] <= 0.005
+
+
+def test_solution_arrays_of_the_wrong_length_are_refused():
+    sol = hand_solution({"unit1": "DDDDDDDD"})
+    sol.units[-1].current_A = sol.units[-1].current_A[:-3]
+    with pytest.raises(SolutionFormatError, match="unit3.current_A has 247 values, expected 250"):
+        rollout(sol)
