@@ -205,7 +205,7 @@ def model_index(model, design: SpectaDesign, load) -> ModelIndex:
     )
 
 
-def efficiency_gearboxes(
+def gearbox_terms(
     design: SpectaDesign, ix: ModelIndex
 ) -> list[tuple[int, int, float, float, float]]:
     """(source dof, apply dof, c, k_fwd, k_back) per lossy gearbox.
@@ -300,12 +300,12 @@ def rollout(
     fric_dofs = np.flatnonzero(model.dof_frictionloss > 0)
 
     ctrl_tab = _command_table(model, ix, plan, n_steps)
-    vlim = _VoltageLimit(model, ix, cfg.voltage_margin_V)
+    vlim = VoltageLimit(model, ix, cfg.voltage_margin_V)
     motor_dofs = vlim.motor_dofs
 
     _initial_state(model, data, sol, design)
     switch_steps = np.round(np.asarray(plan.switch_times_s) / dt).astype(int)
-    gbs = efficiency_gearboxes(design, ix)
+    gbs = gearbox_terms(design, ix)
 
     nq, nv, nu, neq = model.nq, model.nv, model.nu, model.neq
     Q = np.zeros((n_steps + 1, nq))
@@ -425,8 +425,12 @@ def _command_table(model, ix: ModelIndex, plan, n_steps: int) -> np.ndarray:
     return tab
 
 
-class _VoltageLimit:
+class VoltageLimit:
     """The drivers' force range ``k_t I``: ``|I| <= I_nom`` and ``|R I + k_t w| <= U_max``.
+
+    ``limit(w)`` writes the bounds for rotor speeds ``w`` (unit order, ``limit.motor_dofs``)
+    into ``model.actuator_forcerange``; ``limit.near(w)`` says whether a rotor is close
+    enough to the voltage limit to need that every step.
 
     Back-driven faster than the supply can oppose (``lo > hi``), the current is what full
     voltage against the back-EMF leaves (it may then exceed I_nom).
@@ -453,8 +457,20 @@ class _VoltageLimit:
         self.fr[: self.n, 1] = hi
 
 
-_index = model_index  # used by specta_mj.viewer.livesim
-_gearboxes = efficiency_gearboxes  # used by specta_mj.viewer.livesim
+def apply_gearbox_torques(data: mujoco.MjData, terms) -> None:
+    """Write the efficiency torques of :func:`gearbox_terms` into ``data.qfrc_applied``.
+
+    From the constraint force of the previous step (one step of lag); call before each
+    ``mj_step``. :func:`rollout` inlines the same lines in its loop.
+    """
+    qfc, qv, qa = data.qfrc_constraint, data.qvel, data.qfrc_applied
+    for src, app, c, kf, kb in terms:
+        T = c * qfc[src]
+        qa[app] = T * (kf if T * qv[app] >= 0.0 else kb)
+
+
+_index = model_index  # the names specta_mj.viewer.livesim used first
+_gearboxes = gearbox_terms
 
 
 def _copy_model(model: mujoco.MjModel) -> mujoco.MjModel:

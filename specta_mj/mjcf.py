@@ -251,25 +251,25 @@ def _add_ct_unit(spec, unit, y: float, z_unit: float, z_axis: float, cfg: ModelC
     j.solimp_limit = list(cfg.constraint_solimp) + [0.5, 2.0]
     j.solref_friction = list(cfg.constraint_solref)
     j.solimp_friction = list(cfg.constraint_solimp) + [0.5, 2.0]
-    _cyl(drum, 0.026, 0.004, -0.028, _ORANGE, f"{u}/psi_disc")
+    _cyl(drum, 0.026, 0.004, -0.028, _ORANGE, names.psi_disc(u))
     _cyl(drum, 0.045, 0.016, 0.0, _STEEL, f"{u}/drum")
     _cyl(drum, 0.038, 0.0165, 0.0, _GREEN, f"{u}/spring_coil")
-    _cyl(drum, 0.026, 0.004, 0.026, _ORANGE, f"{u}/gamma_disc_in")
+    _cyl(drum, 0.026, 0.004, 0.026, _ORANGE, names.gamma_disc_in(u))
     _box(drum, [0.006, 0.017, 0.006], [0.04, 0, 0], _RED)  # wind marker
     drum.add_site(name=f"{u}/{names.SPRING_MARKER}", pos=[0.045, 0, 0], size=[0.005, 0, 0])
     w = spec.worldbody
     w.add_geom(
-        name=f"{u}/ratchet_pawl", type=mujoco.mjtGeom.mjGEOM_BOX,
+        name=names.ratchet_pawl(u), type=mujoco.mjtGeom.mjGEOM_BOX,
         size=[0.008, 0.01, 0.015], pos=[0.0, y, z_unit - 0.06], rgba=_GREY,
     )  # fmt: skip
     # Motor-side clutch disc sits on the gearbox output; drawn on the housing side.
     w.add_geom(
-        name=f"{u}/psi_disc_in", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        name=names.psi_disc_in(u), type=mujoco.mjtGeom.mjGEOM_CYLINDER,
         size=[0.026, 0.004, 0], pos=[0, y - 0.036, z_unit], quat=_Y2Z, rgba=_ORANGE,
     )  # fmt: skip
     pul = _body(spec.worldbody, names.pulley(u), (0, y + 0.05, z_unit), cfg.pulley_inertia)
     _hinge(pul, names.pulley(u))
-    _cyl(pul, 0.026, 0.004, -0.016, _ORANGE, f"{u}/gamma_disc_out")
+    _cyl(pul, 0.026, 0.004, -0.016, _ORANGE, names.gamma_disc_out(u))
     _cyl(pul, 0.03, 0.008, 0.0, _STEEL, f"{u}/pulley")
     _box(pul, [0.005, 0.009, 0.004], [0.027, 0, 0], _RED)
     for x in (-0.03, 0.03):  # the belt's two straight runs (static drawing)

@@ -78,3 +78,28 @@ def spring(unit: str) -> str:
 def ct_joints(unit: str) -> tuple[str, str, str]:
     """(motor, drum, pulley) joint names of a CT unit."""
     return motor(unit), drum(unit), pulley(unit)
+
+
+def psi_disc(unit: str) -> str:
+    """Geom of the input clutch's disc on the drum (drum side of psi)."""
+    return f"{unit}/psi_disc"
+
+
+def psi_disc_in(unit: str) -> str:
+    """Geom of the input clutch's disc on the gearbox side of psi (static drawing)."""
+    return f"{unit}/psi_disc_in"
+
+
+def gamma_disc_in(unit: str) -> str:
+    """Geom of the output clutch's disc on the drum (drum side of gamma)."""
+    return f"{unit}/gamma_disc_in"
+
+
+def gamma_disc_out(unit: str) -> str:
+    """Geom of the output clutch's disc on the belt pulley (pulley side of gamma)."""
+    return f"{unit}/gamma_disc_out"
+
+
+def ratchet_pawl(unit: str) -> str:
+    """Geom of the ratchet pawl next to the drum (static drawing)."""
+    return f"{unit}/ratchet_pawl"
