@@ -11,9 +11,10 @@ shapes of a real rollout) is used. Printed:
 * ``played_fps``: distinct frames the server pushed per second while playing (``--speed``,
   default 1x; the reference rollout logs 100 frames per simulated second, more than the
   60 Hz loop can show) for ``--seconds``, with a headless chromium connected;
-  ``browser_fps``: distinct frames the page displayed per second meanwhile (the time
-  display, sent in the same batch as the body poses, polled on every animation frame);
-  ``browser_raf_fps``: the page's animation-frame rate (software WebGL bounds it here).
+  ``browser_draw_fps``: animation frames per second the page managed meanwhile (it draws
+  on demand, once per animation frame when poses changed, so with the server sending
+  faster this is the rate the user sees; software WebGL bounds it here);
+  ``status_updates_per_s``: time-display changes the page showed (capped by GUI_HZ).
   Both with full rendering (shadows, ambient light) and light rendering (the viewer's
   "Shadows + ambient light" switch off), after a baseline: the same browser's frame rate
   for a bare viser scene with one box moved at 60 Hz (what this machine's software WebGL
@@ -84,14 +85,14 @@ def main() -> None:
         server.stop()
         return
     print(f"[baseline: one moving box, {args.width}x{args.height}] "
-          f"browser_raf_fps {_baseline_box_raf(args):.1f}")  # fmt: skip
+          f"browser_draw_fps {_baseline_box_raf(args):.1f}")  # fmt: skip
     for full in (True, False):
         scene.set_full_quality(full)
         played, seen, raf = _browser_run(server, pb, rec, args)
         label = "full" if full else "light"
         print(
             f"[{label} rendering, {args.width}x{args.height}, {args.speed:g}x] "
-            f"played_fps {played:.1f}  browser_fps {seen:.1f}  browser_raf_fps {raf:.1f}"
+            f"played_fps {played:.1f}  browser_draw_fps {raf:.1f}  status_updates_per_s {seen:.1f}"
         )
     server.stop()
 

@@ -94,6 +94,7 @@ def test_gui_offers_only_allowed_states_and_resets():
         assert np.asarray(live.scene.clutches.batched_colors)[0].tolist() == list(CLUTCH_RGB)
         live.current_inputs["unit1"].value = 5.0
         live.advance(0.2)
+        live.render()  # the panels follow at most 10 times a second; force them now
         assert sim.spring_wind_rad()[0] > 0.0
         assert "CHARGING" in live.status.content and "unit1" in live.ledger.content
         t, *currents = live.charts.handles[0].data

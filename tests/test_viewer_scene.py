@@ -107,9 +107,10 @@ def test_slider_seeks_and_play_advances_with_speed(server):
     pb.speed_dropdown.value = "2x"
     pb.set_playing(True)
     pb.tick(0.5)
-    assert pb.t_s == pytest.approx(2.0)
+    assert pb.t_s == pytest.approx(2.0) and pb.frame == rec.frame_at(2.0)
+    pb.set_playing(False)  # pausing brings the panel and the slider to the frame shown
     assert pb.time_slider.value == pytest.approx(rec.time_s[pb.frame])
-    pb.set_playing(False)
+    assert f"t = {rec.time_s[pb.frame]:.3f} s" in pb.status.content
     pb.tick(0.5)
     assert pb.t_s == pytest.approx(2.0)
 

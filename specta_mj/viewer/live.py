@@ -31,6 +31,9 @@ MODE_LABELS = {
 """GUI labels of the allowed lock states, e.g. ``C charging (1,1,0)`` (psi, lambda, gamma)."""
 SPEEDS = ("0.1x", "0.25x", "0.5x", "1x", "2x")
 RENDER_HZ = 30.0
+"""Rate of the real-time loop: simulate, then draw the scene."""
+GUI_HZ = 10.0
+"""Rate of the status and ledger panels (numbers changing faster are unreadable)."""
 CHART_PERIOD_S = 0.1
 """Simulated time between two samples of the live charts (30 s shown) [s]."""
 
@@ -111,6 +114,7 @@ class LiveViewer:
                 ("Motor current [A]", "Electrical power U I [W]", "Cumulative energy [J]"),
             )
         self._last_chart_s = -np.inf
+        self._last_gui_wall = 0.0
 
         @self.run_button.on_click
         def _(_event) -> None:
@@ -176,13 +180,18 @@ class LiveViewer:
         self.target_slider.value = 0.0
         self.render()
 
-    def render(self) -> None:
-        """Push the present state to the scene and the panels."""
+    def render(self, force: bool = True) -> None:
+        """Push the present state to the scene, and to the panels (at most :data:`GUI_HZ`
+        unless ``force``)."""
         sim = self.sim
         with sim.lock:
             locks = sim.locks.lock_array()
             wind = sim.spring_wind_rad()
             self.scene.update(sim.data.qpos.copy(), locks, wind)
+            now = time.perf_counter()
+            if not force and now - self._last_gui_wall < 1 / GUI_HZ:
+                return
+            self._last_gui_wall = now
             self.status.content = status_html(
                 sim.time_s,
                 self.scene.ct_names,
@@ -202,7 +211,7 @@ class LiveViewer:
         if self.running:
             sim_dt = min(self.speed * wall_dt_s, 0.1)
             self.sim.step(max(1, int(round(sim_dt / self.sim.dt_s))))
-        self.render()
+        self.render(force=False)
 
     def run(self) -> None:
         """Real-time loop at :data:`RENDER_HZ` until :meth:`stop`."""

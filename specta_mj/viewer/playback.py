@@ -22,6 +22,10 @@ SPEEDS = ("0.1x", "0.25x", "0.5x", "1x", "2x", "5x", "10x")
 """Playback speeds offered (simulated seconds per wall-clock second)."""
 RENDER_HZ = 60.0
 """Target frame rate of the playback loop."""
+GUI_HZ = 15.0
+"""How often the time display, status panel and slider follow playback (and every seek):
+text changing 60 times a second is unreadable, and re-laying out the panel is what costs
+a browser most after the 3D view."""
 CHART_HZ = 10.0
 """How often the chart cursors follow playback (they also follow every seek)."""
 
@@ -50,6 +54,7 @@ class Playback:
         self.frame = -1
         self._syncing = False
         self._last_chart_wall = 0.0
+        self._last_gui_wall = 0.0
         self._stop = threading.Event()
         dt = recording.duration_s / max(recording.n_frames - 1, 1)
         with server.gui.add_folder("Playback"):
@@ -103,6 +108,8 @@ class Playback:
         self.playing = playing
         self.play_button.label = "Pause" if playing else "Play"
         self.play_button.icon = viser.Icon.PLAYER_PAUSE if playing else viser.Icon.PLAYER_PLAY
+        if not playing and self.frame >= 0:
+            self.show(self.frame, force=True)  # the panel states exactly where it stopped
 
     def seek(self, t_s: float) -> None:
         """Show the frame at time ``t_s`` [s] (clamped), charts included."""
@@ -110,21 +117,25 @@ class Playback:
         self.show(self.rec.frame_at(self.t_s), force=True)
 
     def show(self, frame: int, force: bool = False) -> None:
-        """Draw frame ``frame`` if it is not the one shown; ``force`` redraws the charts too."""
+        """Draw frame ``frame`` (poses every frame; panel, slider and chart cursors at most
+        :data:`GUI_HZ` / :data:`CHART_HZ` unless ``force``)."""
+        r = self.rec
         if frame != self.frame:
             self.frame = frame
-            r = self.rec
             self.scene.update(r.qpos[frame], r.lock_state[frame], r.spring_wind_rad[frame])
+        now = time.perf_counter()
+        shown_s = float(r.time_s[max(self.frame, 0)])
+        if force or now - self._last_gui_wall >= 1 / GUI_HZ:
+            self._last_gui_wall = now
             self.status.content = self._status()
             self._syncing = True
             try:
-                self.time_slider.value = float(r.time_s[frame])
+                self.time_slider.value = shown_s
             finally:
                 self._syncing = False
-        now = time.perf_counter()
-        if self.charts is not None and (force or now - self._last_chart_wall > 1 / CHART_HZ):
+        if self.charts is not None and (force or now - self._last_chart_wall >= 1 / CHART_HZ):
             self._last_chart_wall = now
-            self.charts.set_cursor(float(self.rec.time_s[max(self.frame, 0)]))
+            self.charts.set_cursor(shown_s)
 
     def tick(self, wall_dt_s: float) -> None:
         """Advance playback by ``wall_dt_s`` of wall-clock time and draw."""
