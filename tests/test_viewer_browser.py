@@ -103,3 +103,53 @@ def test_cli_view_serves_a_log_end_to_end(tmp_path):
             proc.kill()
             code = proc.wait()
     assert code == 0, proc.stderr.read()
+
+
+def test_cli_live_mode_charges_a_spring_from_the_browser():
+    """``specta view --live``: pick 'charging' and a current in the page; the spring winds."""
+    playwright = pytest.importorskip("playwright.sync_api")
+    proc = subprocess.Popen(
+        [sys.executable, "-c", SPECTA_MAIN, "view", "--live", "--port", "0"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
+    try:
+        match = re.search(r"http://localhost:(\d+)", proc.stdout.readline())
+        assert match, "no URL printed"
+        with playwright.sync_playwright() as p:
+            browser = launch(p)
+            try:
+                page = browser.new_page(viewport={"width": 1100, "height": 800})
+                page.goto(f"http://127.0.0.1:{match.group(1)}/")
+                page.wait_for_selector("#specta-time", timeout=30_000)
+                panel = page.locator("#specta-time").locator("xpath=..")
+                unit1_mode = page.get_by_role("combobox").nth(1)  # [0] is the speed
+                assert unit1_mode.input_value() == "L locked (0,0,0)"
+                unit1_mode.click()
+                options = page.get_by_role("option")
+                assert sorted(options.all_inner_texts()) == [
+                    "C charging (1,1,0)",
+                    "D connected (0,1,1)",
+                    "L locked (0,0,0)",
+                ]
+                page.get_by_role("option", name="C charging (1,1,0)").click()
+                click_slider(page, 0.85, index=0)  # unit1 current: about +6.5 A
+                page.wait_for_function(
+                    "() => { const m = document.querySelector('#specta-time').parentElement"
+                    ".innerText.match(/unit1\\s+CHARGING[^\\n]*wind\\s+([\\d.]+) %/);"
+                    " return m && parseFloat(m[1]) > 1.0; }",
+                    timeout=20_000,
+                )
+                assert re.search(r"unit2\s+LOCKED", panel.inner_text()), "unit2 untouched"
+            finally:
+                browser.close()
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        try:
+            code = proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            code = proc.wait()
+    assert code == 0, proc.stderr.read()
