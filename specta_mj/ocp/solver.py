@@ -150,7 +150,8 @@ class OcpSolver:
         if opt.method == "bonmin":
             from specta_mj.ocp.minlp import solve_minlp
 
-            schedules, nlp_count, note = solve_minlp(self.joint, params)
+            schedules, nlp_count, note = solve_minlp(self.joint, params, self.recruitable)
+            result = None
             if schedules is None:
                 return self._fail("infeasible" if "nfeasible" in note else "failed", note,
                                   base, t_start, nlp_count)  # fmt: skip
@@ -168,18 +169,18 @@ class OcpSolver:
             schedules = result.schedules
             x0 = self._assemble(result, params, schedules)
 
+        # The joint fixed-schedule NLP: needed for bonmin's schedule and with a rising region
+        # (the units do not separate exactly); otherwise a polish from the assembled unit
+        # solutions, kept when it finds a better local optimum (the smoothed NLP is mildly
+        # non-convex).
+        box = mode_box(schedules, n_ct, opt.N2)
+        r = self.joint.solve(params, *self.joint.mode_bounds(box, box), x0=x0)
+        nlp_count += 1
         x = x0
-        if x0 is None or opt.rising_region:
-            # bonmin's schedule, or a rising region (the units do not separate exactly):
-            # solve the joint fixed-schedule NLP
-            box = mode_box(schedules, n_ct, opt.N2)
-            r = self.joint.solve(params, *self.joint.mode_bounds(box, box), x0=x0)
-            nlp_count += 1
-            if not r.success:
-                return self._fail(
-                    "failed", f"final NLP: IPOPT {r.status}", base, t_start, nlp_count
-                )
+        if r.success and (x0 is None or opt.rising_region or r.objective_J < result.energy_J):
             x = r.x
+        elif x0 is None or opt.rising_region:
+            return self._fail("failed", f"final NLP: IPOPT {r.status}", base, t_start, nlp_count)
         units, og, totals = evaluate(self.joint, x, params, profile, schedules)
         message = "optimal schedule by branch and bound" if opt.method == "bnb" else "bonmin"
         if opt.method == "bnb" and opt.rising_region:
