@@ -40,6 +40,7 @@ class FakeSolver:
     def __call__(self, design, task, options, stiff_design=None):
         self.calls.append((design, task, options, stiff_design))
         os.write(1, b"This is Ipopt version 3.14.x (solver chatter on file descriptor 1)\n")
+        os.write(2, b"NLP0012I bonmin chatter on file descriptor 2\n")
         print("python-level solver chatter")
         if self.result == "optimal":
             return fixture_solution(design, task, stiff=stiff_design)
@@ -82,13 +83,16 @@ def test_json_is_the_only_thing_on_stdout(fake, capfd):
         assert set(unit) >= {"name", "schedule", "energy_J", "joule_J", "friction_J", "gearing_J"}
     assert set(obj["stiff"]) >= {"energy_J", "joule_J", "friction_J", "gearing_J"}
     assert "Ipopt" not in out and "chatter" not in out
+    assert "bonmin chatter" not in err  # C-level noise is dropped unless --verbose
+    assert "python-level solver chatter" in err
 
 
 def test_verbose_sends_solver_output_to_stderr(fake, capfd):
     assert main(["solve", "--json", "--verbose"]) == 0
     out, err = capfd.readouterr()
     json.loads(out)
-    assert "This is Ipopt" in err and "python-level solver chatter" in err
+    assert "This is Ipopt" in err and "bonmin chatter" in err
+    assert "python-level solver chatter" in err
 
 
 def test_table_on_stdout(fake, capfd):

@@ -7,10 +7,11 @@ that look like a result), 2 bad input (one line naming the field, the value and 
 allowed).
 
 Solver chatter (IPOPT, bonmin) never reaches stdout: it is discarded, or sent to stderr with
-``--verbose``. An exception escaping the solver (other than a SpectaError, which is bad input)
-is reported as status ``failed`` with its one-line reason (traceback on stderr with
-``--verbose``). A failed solve writes neither ``--out`` nor ``--plot``, so an existing
-solution file is kept as it was (our choice: a failed result must not replace a good one).
+``--verbose``; Python-level progress and warnings always go to stderr. An exception escaping
+the solver (other than a SpectaError, which is bad input) is reported as status ``failed``
+with its one-line reason (traceback on stderr with ``--verbose``). A failed solve writes
+neither ``--out`` nor ``--plot``, so an existing solution file is kept as it was (our
+choice: a failed result must not replace a good one).
 """
 
 from __future__ import annotations
@@ -183,31 +184,48 @@ def _check_paths(args: argparse.Namespace) -> None:
 
 @contextlib.contextmanager
 def solver_output(verbose: bool) -> Iterator[None]:
-    """Keep stdout clean while the solver runs.
+    """Keep stdout clean (and stderr quiet unless ``verbose``) while the solver runs.
 
-    IPOPT and bonmin write to file descriptor 1 from C++; that descriptor is pointed at
-    stderr (``verbose``) or ``/dev/null`` for the duration, and Python-level prints go to
-    stderr.
+    IPOPT and bonmin write from C++ to file descriptors 1 and 2. For the duration, fd 1 goes
+    to stderr (``verbose``) or ``/dev/null``, and fd 2 to ``/dev/null`` unless ``verbose``.
+    Python-level prints and warnings still reach the real stderr.
     """
     libc = ctypes.CDLL(None)
-    sys.stdout.flush()
+    for stream in (sys.stdout, sys.stderr):
+        stream.flush()
     libc.fflush(None)
     try:
-        saved = os.dup(1)
-    except OSError:  # no stdout at all: nothing to protect
+        saved = {1: os.dup(1), 2: os.dup(2)}
+    except OSError:  # no standard descriptors at all: nothing to protect
         yield
         return
-    target = os.dup(2) if verbose else os.open(os.devnull, os.O_WRONLY)
-    os.dup2(target, 1)
-    os.close(target)
-    py_stdout, sys.stdout = sys.stdout, sys.stderr
+    py_out, py_err = sys.stdout, sys.stderr
+    real_err = os.fdopen(os.dup(saved[2]), "w", buffering=1)
+    sink = os.dup(saved[2]) if verbose else os.open(os.devnull, os.O_WRONLY)
+    os.dup2(sink, 1)
+    if not verbose:
+        os.dup2(sink, 2)
+    os.close(sink)
+    if _on_fd(py_err, 2):
+        sys.stderr = real_err
+    sys.stdout = sys.stderr
     try:
         yield
     finally:
         libc.fflush(None)
-        os.dup2(saved, 1)
-        os.close(saved)
-        sys.stdout = py_stdout
+        real_err.flush()
+        for fd, dup in saved.items():
+            os.dup2(dup, fd)
+            os.close(dup)
+        sys.stdout, sys.stderr = py_out, py_err
+        real_err.close()
+
+
+def _on_fd(stream, fd: int) -> bool:
+    try:
+        return stream.fileno() == fd
+    except (AttributeError, OSError, ValueError):
+        return False
 
 
 def _finite_or_failed(sol: Solution) -> Solution:
