@@ -101,7 +101,11 @@ class LiveViewer:
             dd.on_update(self._mode_callback(u.name))
         c = design.continuous
         with gui.add_folder(f"{c.name} (continuous)"):
-            self.hold_checkbox = gui.add_checkbox("Hold link angle", initial_value=False)
+            self.hold_checkbox = gui.add_checkbox(
+                "Hold link angle",
+                initial_value=False,
+                hint="PD on the link angle (gravity feed-forward); overrides the current below.",
+            )
             self.target_slider = gui.add_slider(
                 "Link target [deg]", min=-170.0, max=170.0, step=1.0, initial_value=0.0
             )

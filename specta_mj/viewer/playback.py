@@ -56,6 +56,8 @@ class Playback:
         self._last_chart_wall = 0.0
         self._last_gui_wall = 0.0
         self._stop = threading.Event()
+        # GUI callbacks run on viser's threads, the loop on its own: one frame at a time.
+        self._lock = threading.RLock()
         dt = recording.duration_s / max(recording.n_frames - 1, 1)
         with server.gui.add_folder("Playback"):
             self.play_button = server.gui.add_button("Play", icon=viser.Icon.PLAYER_PLAY)
@@ -113,12 +115,17 @@ class Playback:
 
     def seek(self, t_s: float) -> None:
         """Show the frame at time ``t_s`` [s] (clamped), charts included."""
-        self.t_s = min(max(t_s, float(self.rec.time_s[0])), float(self.rec.time_s[-1]))
-        self.show(self.rec.frame_at(self.t_s), force=True)
+        with self._lock:
+            self.t_s = min(max(t_s, float(self.rec.time_s[0])), float(self.rec.time_s[-1]))
+            self.show(self.rec.frame_at(self.t_s), force=True)
 
     def show(self, frame: int, force: bool = False) -> None:
         """Draw frame ``frame`` (poses every frame; panel, slider and chart cursors at most
         :data:`GUI_HZ` / :data:`CHART_HZ` unless ``force``)."""
+        with self._lock:
+            self._show(frame, force)
+
+    def _show(self, frame: int, force: bool) -> None:
         r = self.rec
         if frame != self.frame:
             self.frame = frame
@@ -141,11 +148,12 @@ class Playback:
         """Advance playback by ``wall_dt_s`` of wall-clock time and draw."""
         if not self.playing:
             return
-        t0, t1 = float(self.rec.time_s[0]), float(self.rec.time_s[-1])
-        self.t_s += self.speed * wall_dt_s
-        if self.t_s > t1:
-            self.t_s = t0 + (self.t_s - t1) % max(t1 - t0, 1e-9)
-        self.show(self.rec.frame_at(self.t_s))
+        with self._lock:
+            t0, t1 = float(self.rec.time_s[0]), float(self.rec.time_s[-1])
+            self.t_s += self.speed * wall_dt_s
+            if self.t_s > t1:
+                self.t_s = t0 + (self.t_s - t1) % max(t1 - t0, 1e-9)
+            self.show(self.rec.frame_at(self.t_s))
 
     def run(self) -> None:
         """Loop at :data:`RENDER_HZ` until :meth:`stop` (or Ctrl+C in the caller)."""
