@@ -8,8 +8,8 @@ import pytest
 import viser
 from test_viewer_fixtures import toy_model, toy_recording
 
-from specta_mj.exceptions import SolutionFormatError
-from specta_mj.viewer.charts import TimeCharts, rollout_chart_specs
+from specta_mj.exceptions import ConfigError, SolutionFormatError
+from specta_mj.viewer.charts import ChartSpec, TimeCharts, rollout_chart_specs
 from specta_mj.viewer.layout import lock_engaged
 from specta_mj.viewer.playback import Playback
 from specta_mj.viewer.scene import (
@@ -185,3 +185,22 @@ def test_quality_switch_turns_shadows_and_ambient_light_off(server):
     pb.quality_checkbox.value = True
     assert all(g.handle.cast_shadow for g in scene.bodies._mesh_groups)
     assert grid.visible
+
+
+def test_chart_specs_cover_units_springs_and_link():
+    rec = toy_recording()
+    specs = rollout_chart_specs(rec)
+    titles = [s.title for s in specs]
+    assert titles[:4] == [
+        "Motor torque [N m]",
+        "Motor current [A]",
+        "Electrical power U I [W]",
+        "Cumulative electrical energy [J]",
+    ]
+    wind = specs[titles.index("Spring wind [turns]")]
+    assert wind.labels == ("unit1", "unit2")
+    assert wind.values[:, 0].max() == pytest.approx(5.0)  # half of the 10-turn spring
+    link = specs[titles.index("Link angle [deg]")]
+    assert link.labels == ("link",) and link.values[-1, 0] == pytest.approx(90.0)
+    with pytest.raises(ConfigError, match="chart 'x' labels"):
+        ChartSpec(title="x", values=np.zeros((3, 2)), labels=("only one",))

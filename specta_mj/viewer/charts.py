@@ -27,10 +27,18 @@ CURSOR_COLOR = "#444444"
 
 @dataclass(frozen=True, kw_only=True)
 class ChartSpec:
-    """One chart: a title with unit and a (T, n_units) array to plot."""
+    """One chart: a title with unit and a (T, n) array to plot, one line per column."""
 
     title: str
     values: np.ndarray
+    labels: tuple[str, ...] | None = None
+    """Legend of the columns; None: the unit names given to :class:`TimeCharts`."""
+
+    def __post_init__(self) -> None:
+        if self.labels is not None and len(self.labels) != np.shape(self.values)[1]:
+            raise ConfigError(
+                f"chart {self.title!r} labels", self.labels, f"{np.shape(self.values)[1]} names"
+            )
 
 
 class TimeCharts:
@@ -39,7 +47,7 @@ class TimeCharts:
     Args:
         server: The viser server.
         time_s: (T,) sample times [s].
-        unit_names: Legend labels, one per column of each chart's values.
+        unit_names: Legend labels of the charts whose spec has none (one per column).
         specs: The charts to draw.
         max_points: Upper bound on plotted samples per series (>= 2).
     """
@@ -59,18 +67,10 @@ class TimeCharts:
         self.t = np.asarray(time_s, dtype=float)[idx]
         self.values = [np.asarray(s.values, dtype=float)[idx] for s in specs]
         self.cursor_s = float(self.t[0])
-        series = (
-            uplot.Series(label="t [s]"),
-            *(
-                uplot.Series(label=n, stroke=UNIT_COLORS[i % len(UNIT_COLORS)], width=1.5)
-                for i, n in enumerate(unit_names)
-            ),
-            uplot.Series(label="now", stroke=CURSOR_COLOR, width=1.5, dash=[4, 3], scale="cursor"),
-        )
         self.handles = [
             server.gui.add_uplot(
                 self._data(k, self.cursor_s),
-                series,
+                _series(spec.labels or unit_names),
                 title=spec.title,
                 aspect=2.0,
                 scales={
@@ -101,14 +101,46 @@ class TimeCharts:
             h.data = self._data(k, self.cursor_s)
 
 
+def _series(labels: tuple[str, ...]) -> tuple[uplot.Series, ...]:
+    """Time axis, one coloured line per label, the dashed cursor on its own scale."""
+    return (
+        uplot.Series(label="t [s]"),
+        *(
+            uplot.Series(label=n, stroke=UNIT_COLORS[i % len(UNIT_COLORS)], width=1.5)
+            for i, n in enumerate(labels)
+        ),
+        uplot.Series(label="now", stroke=CURSOR_COLOR, width=1.5, dash=[4, 3], scale="cursor"),
+    )
+
+
 def rollout_chart_specs(recording) -> list[ChartSpec]:
-    """The four charts the issue asks for, from a :class:`~.recording.Recording`."""
-    return [
+    """The charts of a :class:`~.recording.Recording`: per unit torque, current, power and
+    cumulative energy (the issue's four), then spring wind and link angle vs reference."""
+    link = [recording.link_angle_rad]
+    labels = ("link",)
+    if recording.link_ref_rad is not None:
+        link.append(recording.link_ref_rad)
+        labels += ("reference",)
+    specs = [
         ChartSpec(title="Motor torque [N m]", values=recording.motor_torque_N_m),
         ChartSpec(title="Motor current [A]", values=recording.current_A),
         ChartSpec(title="Electrical power U I [W]", values=recording.power_W),
         ChartSpec(title="Cumulative electrical energy [J]", values=recording.energy_J),
     ]
+    if recording.ct_names:
+        specs.append(
+            ChartSpec(
+                title="Spring wind [turns]",
+                values=recording.spring_wind_rad / (2 * np.pi),
+                labels=recording.ct_names,
+            )
+        )
+    specs.append(
+        ChartSpec(
+            title="Link angle [deg]", values=np.degrees(np.stack(link, axis=1)), labels=labels
+        )
+    )
+    return specs
 
 
 class RollingCharts:
