@@ -41,7 +41,8 @@ class FakeSolver:
         self.calls.append((design, task, options, stiff_design))
         os.write(1, b"This is Ipopt version 3.14.x (solver chatter on file descriptor 1)\n")
         os.write(2, b"NLP0012I bonmin chatter on file descriptor 2\n")
-        print("python-level solver chatter")
+        print("casadi-routed solver chatter")  # CasADi prints IPOPT/bonmin via sys.stdout
+        sys.stderr.write("solver progress on stderr\n")
         if self.result == "optimal":
             return fixture_solution(design, task, stiff=stiff_design)
         if self.result == "crash":
@@ -83,8 +84,9 @@ def test_json_is_the_only_thing_on_stdout(fake, capfd):
         assert set(unit) >= {"name", "schedule", "energy_J", "joule_J", "friction_J", "gearing_J"}
     assert set(obj["stiff"]) >= {"energy_J", "joule_J", "friction_J", "gearing_J"}
     assert "Ipopt" not in out and "chatter" not in out
-    assert "bonmin chatter" not in err  # C-level noise is dropped unless --verbose
-    assert "python-level solver chatter" in err
+    # solver noise is dropped unless --verbose; progress on stderr is kept
+    assert "bonmin chatter" not in err and "casadi-routed" not in err
+    assert "solver progress on stderr" in err
 
 
 def test_verbose_sends_solver_output_to_stderr(fake, capfd):
@@ -92,7 +94,7 @@ def test_verbose_sends_solver_output_to_stderr(fake, capfd):
     out, err = capfd.readouterr()
     json.loads(out)
     assert "This is Ipopt" in err and "bonmin chatter" in err
-    assert "python-level solver chatter" in err
+    assert "casadi-routed solver chatter" in err and "solver progress on stderr" in err
 
 
 def test_table_on_stdout(fake, capfd):
@@ -168,7 +170,7 @@ def test_failed_solve_reports_status_and_keeps_old_file(monkeypatch, tmp_path, c
     assert main(["solve", "--out", str(out)]) == 1
     out_text, err = capfd.readouterr()
     assert out_text == ""
-    # Python-level prints of the solver (progress) go to stderr, the verdict is the last line.
+    # the solver's progress lines go to stderr first, the verdict is the last line
     assert err.endswith(
         f"\nspecta: SPECTA solve {status}: torque equality cannot hold at t = 12.0 s\n"
     )

@@ -7,7 +7,7 @@ that look like a result), 2 bad input (one line naming the field, the value and 
 allowed).
 
 Solver chatter (IPOPT, bonmin) never reaches stdout: it is discarded, or sent to stderr with
-``--verbose``; Python-level progress and warnings always go to stderr. An exception escaping
+``--verbose``; progress and warnings on ``sys.stderr`` always reach stderr. An exception escaping
 the solver (other than a SpectaError, which is bad input) is reported as status ``failed``
 with its one-line reason (traceback on stderr with ``--verbose``). A failed solve writes
 neither ``--out`` nor ``--plot``, so an existing solution file is kept as it was (our
@@ -186,9 +186,10 @@ def _check_paths(args: argparse.Namespace) -> None:
 def solver_output(verbose: bool) -> Iterator[None]:
     """Keep stdout clean (and stderr quiet unless ``verbose``) while the solver runs.
 
-    IPOPT and bonmin write from C++ to file descriptors 1 and 2. For the duration, fd 1 goes
-    to stderr (``verbose``) or ``/dev/null``, and fd 2 to ``/dev/null`` unless ``verbose``.
-    Python-level prints and warnings still reach the real stderr.
+    CasADi routes IPOPT's and bonmin's output through Python's ``sys.stdout``; C++ libraries
+    may also write to file descriptors 1 and 2 directly. For the duration, ``sys.stdout``
+    and fd 1 go to stderr (``verbose``) or ``/dev/null``, and fd 2 to ``/dev/null`` unless
+    ``verbose``. ``sys.stderr`` (progress, warnings) still reaches the real stderr.
     """
     libc = ctypes.CDLL(None)
     for stream in (sys.stdout, sys.stderr):
@@ -201,6 +202,7 @@ def solver_output(verbose: bool) -> Iterator[None]:
         return
     py_out, py_err = sys.stdout, sys.stderr
     real_err = os.fdopen(os.dup(saved[2]), "w", buffering=1)
+    null_out = open(os.devnull, "w")  # closed in finally
     sink = os.dup(saved[2]) if verbose else os.open(os.devnull, os.O_WRONLY)
     os.dup2(sink, 1)
     if not verbose:
@@ -208,7 +210,7 @@ def solver_output(verbose: bool) -> Iterator[None]:
     os.close(sink)
     if _on_fd(py_err, 2):
         sys.stderr = real_err
-    sys.stdout = sys.stderr
+    sys.stdout = sys.stderr if verbose else null_out
     try:
         yield
     finally:
@@ -219,6 +221,7 @@ def solver_output(verbose: bool) -> Iterator[None]:
             os.close(dup)
         sys.stdout, sys.stderr = py_out, py_err
         real_err.close()
+        null_out.close()
 
 
 def _on_fd(stream, fd: int) -> bool:
