@@ -137,3 +137,14 @@ def test_solution_is_rolled_out_first(tmp_path):
             assert rec.modes(rec.frame_at(mid))[u] == letter
     # Its cumulative energy ends near the solution's (same task, simulated drivetrain).
     assert rec.energy_J[-1].sum() == pytest.approx(sol.totals["energy_J"], rel=0.05)
+
+
+def test_diverged_log_plays_with_a_warning(capsys, tmp_path):
+    log = reference_log(T=21)
+    log.meta.update(status="diverged", message="diverged at t = 1.000 s: NaN in the state")
+    path = tmp_path / "diverged.npz"
+    save_rollout_log(log, path)
+    _, rec = open_source(path)
+    assert rec.n_frames == 21
+    err = capsys.readouterr().err
+    assert "warning" in err and "diverged at t = 1.000 s: NaN in the state" in err

@@ -10,6 +10,7 @@ settings recorded in the file, with the viewing scenery (floor, light) of
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import mujoco
@@ -116,6 +117,9 @@ def open_log(path: str | Path) -> tuple[mujoco.MjModel, Recording]:
     except (TypeError, ConfigError) as e:
         raise SolutionFormatError(f"{src}: cannot rebuild its model ({e})") from None
     rec = recording_from_log(log, design, src)
+    if log.meta.get("status") == "diverged":
+        why = log.meta.get("message") or "the rollout diverged"
+        sys.stderr.write(f"specta view: warning: {src}: {why}; showing it up to there\n")
     if rec.qpos.shape[1] != model.nq:
         raise SolutionFormatError(
             f"{src}: qpos has {rec.qpos.shape[1]} columns, the design's model has nq = {model.nq}"
@@ -142,7 +146,7 @@ def rollout_solution(sol: Solution) -> RolloutLog:
         ) from None
     result = cosim.rollout(sol)
     if not result.ok:
-        print(f"specta view: warning: {result.message}; showing the rollout up to there")
+        sys.stderr.write(f"specta view: warning: {result.message}; showing it up to there\n")
     return result.log
 
 
