@@ -93,6 +93,9 @@ def test_log_of_another_model_is_refused(capsys, tmp_path):
 def test_bad_arguments_are_one_line(capsys, log_path):
     assert "--port = 70000 is invalid" in _err(capsys, ["view", str(log_path), "--port", "70000"])
     assert "a solution JSON or rollout log, or --live" in _err(capsys, ["view"])
+    assert "--host = '10.255.255.1' is invalid: allowed an address of this machine" in _err(
+        capsys, ["view", str(log_path), "--host", "10.255.255.1"]
+    )
     assert "SOLUTION_OR_LOG" in _err(capsys, ["view", str(log_path), "--live"])
     with pytest.raises(ConfigError, match=r"--port = -1 is invalid"):
         check_port(-1)

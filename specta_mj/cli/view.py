@@ -5,7 +5,7 @@ out with the co-simulation first; ``specta view --live [--design D]`` runs the
 co-simulation inside the viewer with GUI controls. The file kind is read from its content.
 The server's URL is printed; a port in use is replaced by the next free one (printed too).
 Ctrl+C or SIGTERM stops the server (exit 0). Bad input -- a missing or corrupt file,
-another format or version, an invalid port -- is one line ``specta: error: ...`` and exit
+another format or version, an invalid port or host -- is one line ``specta: error: ...`` and exit
 code 2.
 """
 
@@ -51,9 +51,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Load, serve, print the URL, loop until Ctrl+C."""
-    from specta_mj.viewer.gui import check_port, server_url, start_server
+    from specta_mj.viewer.gui import check_host, check_port, server_url, start_server
 
     check_port(args.port)
+    check_host(args.host)
     if args.live and args.source is not None:
         raise ConfigError("SOLUTION_OR_LOG", args.source, "no file with --live")
     if args.source is None and not args.live:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import html
 import io
+import socket
 
 import numpy as np
 import viser
@@ -75,12 +76,29 @@ def check_port(port: int) -> int:
     return port
 
 
+def check_host(host: str) -> str:
+    """Require an address this machine can listen on (viser would retry it forever).
+
+    Raises:
+        ConfigError: names the host and what is allowed.
+    """
+    try:
+        with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET) as s:
+            s.bind((host, 0))
+    except (OSError, UnicodeError) as e:
+        raise ConfigError(
+            "--host", host, f"an address of this machine, e.g. 127.0.0.1 or 0.0.0.0 ({e})"
+        ) from None
+    return host
+
+
 def start_server(port: int, host: str = "0.0.0.0") -> viser.ViserServer:
     """A viser server on ``port``, or on the next free port (printed) when it is in use.
 
     viser's own banner is swallowed: the CLI prints one line with the URL instead.
     """
     check_port(port)
+    check_host(host)
     with contextlib.redirect_stdout(io.StringIO()):
         server = viser.ViserServer(host=host, port=port, verbose=False)
     bound = server.get_port()
