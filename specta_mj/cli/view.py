@@ -5,8 +5,8 @@ out with the co-simulation first; ``specta view --live [--design D]`` runs the
 co-simulation inside the viewer with GUI controls. The file kind is read from its content.
 The server's URL is printed; a port in use is replaced by the next free one (printed too).
 Ctrl+C or SIGTERM stops the server (exit 0). Bad input -- a missing or corrupt file,
-another format or version, an invalid port or host -- is one line ``specta: error: ...`` and exit
-code 2.
+another format or version, an invalid port or host -- is one line ``specta: error: ...``
+and exit code 2.
 """
 
 from __future__ import annotations
