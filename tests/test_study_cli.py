@@ -3,6 +3,7 @@
 import pytest
 
 from specta_mj.cli import main
+from specta_mj.study.report import loss_differences
 from specta_mj.study.store import load_results
 
 FAST = ["--n1", "60", "--no-progress"]
@@ -47,6 +48,9 @@ def test_failing_point_is_stored_with_reason_and_counted(capsys, tmp_path):
     units = sum(r[f"unit{i}.energy_J"] for i in (1, 2, 3))
     assert units == pytest.approx(r.specta_energy_J, rel=1e-9, abs=1e-9)
     assert (tmp_path / "solutions" / f"{r.key}.json").exists()
+    # both deliver the same work to the link: the gain is exactly the losses SPECTA saves
+    saved = loss_differences(r, ["unit1", "unit2", "unit3"])
+    assert saved[-1] == pytest.approx(r.gain_energy_J, abs=0.02)
 
 
 def test_rollout_check_is_stored(capsys, tmp_path):

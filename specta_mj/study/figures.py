@@ -51,12 +51,22 @@ def _h_tag(h: float) -> str:
     return f"{float(h):g}".replace(".", "p")
 
 
-def draw_map(ax, grid: MapGrid, label: str, cmap: str = "viridis", zero_contour: bool = False):
-    """Colour map of ``grid`` on ``ax``; missing cells hatched, failed cells crossed."""
+def draw_map(
+    ax,
+    grid: MapGrid,
+    label: str,
+    cmap: str = "viridis",
+    zero_contour: bool = False,
+    symmetric: bool = False,
+):
+    """Colour map of ``grid`` on ``ax``; missing cells hatched, failed cells crossed.
+
+    ``symmetric`` centres the colour scale on 0; ``zero_contour`` also draws the 0 level.
+    """
     xe, ye = _edges(grid.theta_level_deg), _edges(grid.dtheta_deg)
     z = np.ma.masked_invalid(grid.value.T)
     kw = {}
-    if zero_contour and np.isfinite(grid.value).any():
+    if (symmetric or zero_contour) and np.isfinite(grid.value).any():
         m = np.nanmax(np.abs(grid.value)) or 1.0
         kw = {"vmin": -m, "vmax": m}
     mesh = ax.pcolormesh(xe, ye, z, cmap=cmap, shading="flat", **kw)
@@ -138,7 +148,7 @@ def hysteresis_maps(study: Study, out: Path) -> list[Path]:
             missing=ideal.missing | hyst.missing,
         )
         fig, ax = plt.subplots(figsize=(6.5, 4.2), constrained_layout=True)
-        draw_map(ax, diff, f"E(h={hs[0]:g}) - E(h={h:g}) [J]", cmap="RdBu", zero_contour=True)
+        draw_map(ax, diff, f"E(h={hs[0]:g}) - E(h={h:g}) [J]", cmap="RdBu", symmetric=True)
         ax.set_title(f"SPECTA: ideal minus {100 * h:g} % hysteresis springs{_marks_note(diff)}")
         paths += _save(fig, out, f"hysteresis_diff_h{_h_tag(h)}")
     return paths

@@ -74,21 +74,22 @@ def _gain_summary(study: Study, h) -> str:
     )
 
 
-def _why(r, units: list[str]) -> str:
-    """The loss that decides the comparison: the one differing most, stiff minus SPECTA."""
-    deltas = {}
+WHY_HEAD = ["Joule", "friction", "gearing", "output gearbox", "spring hysteresis", "all losses"]
+
+
+def loss_differences(r, units: list[str]) -> list[float]:
+    """Stiff minus SPECTA per loss kind [J] (> 0: SPECTA loses less there); see WHY_HEAD.
+
+    The stiff twin has no output gearbox and no spring, so those enter with SPECTA's sign.
+    """
+    out = []
     for kind in LOSS_KINDS:
         specta = sum(float(r.get(f"{u}.{kind}", 0.0) or 0.0) for u in units)
-        deltas[kind.removesuffix("_J")] = float(r[f"stiff_{kind}"]) - specta
-    for col, name in (
-        ("specta_output_gearbox_J", "output gearbox"),
-        ("specta_hysteresis_J", "spring hysteresis"),
-    ):
+        out.append(float(r[f"stiff_{kind}"]) - specta)
+    for col in ("specta_output_gearbox_J", "specta_hysteresis_J"):
         val = r.get(col)
-        if val is not None and val == val:
-            deltas[name] = -float(val)  # the stiff twin has neither
-    kind = max(deltas, key=lambda k: abs(deltas[k]))
-    return f"{kind} ({'+' if deltas[kind] >= 0 else ''}{_f(deltas[kind])} J)"
+        out.append(-float(val) if val is not None and val == val else 0.0)
+    return [*out, sum(out)]
 
 
 def _working_section(study: Study, points) -> list[str]:
@@ -104,15 +105,14 @@ def _working_section(study: Study, points) -> list[str]:
         "gain [%]",
         "recruited",
         "schedules",
-        "deciding loss, stiff - SPECTA",
     ]
-    rows, loss_rows = [], []
+    rows, loss_rows, why_rows = [], [], []
     for th, dth in working_points(study, points):
         for h in study.values["hysteresis"]:
             fixed = {**study.reference(), "hysteresis": h, "theta_level_deg": th, "dtheta_deg": dth}
             r = row_at(study, fixed)
             if r is None:
-                rows.append([th, dth, h, "not computed", *["-"] * 7])
+                rows.append([th, dth, h, "not computed", *["-"] * 6])
                 continue
             if r["status"] != OK_STATUS:
                 rows.append(
@@ -123,7 +123,7 @@ def _working_section(study: Study, points) -> list[str]:
                         f"{r['status']}: {r['message']}",
                         "-",
                         _f(r.get("stiff_energy_J")),
-                        *["-"] * 5,
+                        *["-"] * 4,
                     ]
                 )
                 continue
@@ -144,9 +144,9 @@ def _working_section(study: Study, points) -> list[str]:
                     _f(r.get("gain_pct"), 1),
                     r.get("recruited") or "none",
                     f"`{sched}`",
-                    _why(r, units),
                 ]
             )
+            why_rows.append([th, dth, h, *(_f(x) for x in loss_differences(r, units))])
             for name in [*units, "stiff"]:
                 cols = [f"stiff_{k}" if name == "stiff" else f"{name}.{k}" for k in LOSS_KINDS]
                 vals = [float(r.get(c, np.nan)) for c in cols]
@@ -164,6 +164,10 @@ def _working_section(study: Study, points) -> list[str]:
         ),
         "![losses](figures/losses.png)",
         "",
+        "Where the difference comes from: stiff minus SPECTA per loss [J] (> 0: SPECTA loses "
+        "less; the stiff twin has no output gearbox and no spring):",
+        "",
+        *_table(["theta_level", "dtheta", "h", *WHY_HEAD], why_rows),
     ]
 
 
