@@ -14,10 +14,13 @@ from matplotlib.patches import Patch
 from specta_mj.exceptions import SolutionFormatError
 from specta_mj.study.figures import _h_tag, _save
 from specta_mj.study.plan import TASK_AXES
-from specta_mj.study.slices import LOSS_KINDS, WORKING_POINTS, Study, nearest_point, row_at
+from specta_mj.study.slices import WORKING_POINTS, Study, nearest_point, row_at
 from specta_mj.study.store import OK_STATUS, StudyStore
 
 LOSS_COLORS = {"joule_J": "tab:red", "friction_J": "tab:orange", "gearing_J": "tab:blue"}
+SHARED_LOSSES = {"output_gearbox_J": "tab:purple", "hysteresis_J": "tab:green"}
+"""SPECTA losses outside the units (``specta_<kind>``), drawn as one more bar."""
+SHARED_BAR = "output gb\n+ springs"
 MODE_LEVEL = {"L": 0, "C": 1, "D": 2}
 """Plot level of each lock mode: locked, charging, connected."""
 
@@ -42,7 +45,8 @@ def _value(r, col: str) -> float:
 
 
 def loss_bars(study: Study, out: Path, points=WORKING_POINTS) -> list[Path]:
-    """Stacked Joule / friction / gearing bars per unit and for the stiff twin, per point."""
+    """Stacked Joule / friction / gearing bars per unit and for the stiff twin, per point,
+    plus SPECTA's output gearbox and spring hysteresis losses as one more bar."""
     wps = working_points(study, points)
     fig, axs = plt.subplots(
         1, len(wps), figsize=(6.5 * len(wps), 4.5), squeeze=False, constrained_layout=True
@@ -53,12 +57,19 @@ def loss_bars(study: Study, out: Path, points=WORKING_POINTS) -> list[Path]:
             fixed = {**study.reference(), "hysteresis": h, "theta_level_deg": th, "dtheta_deg": dth}
             r = row_at(study, fixed)
             ok = r is not None and r["status"] == OK_STATUS
-            for name in [*(study.units if ok else []), "stiff"]:
+            for name in [*(study.units if ok else []), *([SHARED_BAR] if ok else []), "stiff"]:
                 bottom = 0.0
-                for kind in LOSS_KINDS:
-                    col = f"stiff_{kind}" if name == "stiff" else f"{name}.{kind}"
+                kinds = SHARED_LOSSES if name == SHARED_BAR else LOSS_COLORS
+                for kind, color in kinds.items():
+                    col = (
+                        f"stiff_{kind}"
+                        if name == "stiff"
+                        else f"specta_{kind}"
+                        if name == SHARED_BAR
+                        else f"{name}.{kind}"
+                    )
                     val = np.nan_to_num(_value(r, col))
-                    ax.bar(x, val, bottom=bottom, color=LOSS_COLORS[kind], width=0.8)
+                    ax.bar(x, val, bottom=bottom, color=color, width=0.8)
                     bottom += val
                 ticks.append(x)
                 labels.append(f"{name}\nh={h:g}")
@@ -78,8 +89,11 @@ def loss_bars(study: Study, out: Path, points=WORKING_POINTS) -> list[Path]:
         ax.set_xticks(ticks, labels, fontsize=7)
         ax.set_ylabel("loss over the task [J]")
         ax.set_title(f"theta_level {th} deg, dtheta {dth} deg")
-    handles = [Patch(color=c, label=k.removesuffix("_J")) for k, c in LOSS_COLORS.items()]
-    axs[0][0].legend(handles=handles)
+    colors = {**LOSS_COLORS, **SHARED_LOSSES}
+    handles = [
+        Patch(color=c, label=k.removesuffix("_J").replace("_", " ")) for k, c in colors.items()
+    ]
+    axs[0][-1].legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1))
     return _save(fig, out, "losses")
 
 
