@@ -190,3 +190,12 @@ def test_solution_file_round_trip_and_refusals(tmp_path, solutions):
     path.write_text("{not json")
     with pytest.raises(SolutionFormatError, match="not valid JSON"):
         load_solution(path)
+
+
+def test_nlp_budget_reports_suboptimal_with_its_gap():
+    task = TaskCfg(theta_level_deg=170, dtheta_deg=0)  # a static hold: many near-ties
+    sol = solve(REF, task, SolveOptions(max_nlps=3))
+    assert sol.status == "suboptimal"
+    assert "NLP budget (3) reached" in sol.message
+    assert sol.totals["bound_gap_J"] > 0
+    assert sol.nlp_count <= 3 + 2  # the budget, the NLP in flight and the final polish

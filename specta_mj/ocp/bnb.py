@@ -109,6 +109,10 @@ class SearchResult:
     iterations: int
     unit_solutions: dict = field(default_factory=dict)
     failures: list[str] = field(default_factory=list)
+    gap_J: float = 0.0
+    """Energy above the lowest remaining bound (0 up to the tolerance when proven optimal)."""
+    proven: bool = True
+    """False when the search stopped at its budget before proving optimality."""
 
 
 def branch_and_bound(
@@ -117,6 +121,7 @@ def branch_and_bound(
     solve_unit,
     gap_J: float = 0.0,
     max_iterations: int = 100_000,
+    out_of_budget=None,
 ) -> SearchResult:
     """Best-first search for the cheapest combination of unit schedules.
 
@@ -153,12 +158,36 @@ def branch_and_bound(
         Eq = Eq + table[j][idx]
 
     nlp_count, solutions, failures = 0, {}, []
-    for it in range(max_iterations):
+
+    def combine(value):
         total = Eq.copy()
         for i in range(n_ct):
             shape = [1] * n_ct
             shape[i] = len(groups[i])
-            total = total + np.array([g.bound for g in groups[i]]).reshape(shape)
+            total = total + np.array([value(g) for g in groups[i]]).reshape(shape)
+        return total
+
+    for it in range(max_iterations):
+        total = combine(lambda g: g.bound)
+        if out_of_budget is not None and out_of_budget():
+            known = combine(lambda g: g.best_J)
+            flat = int(np.argmin(known))
+            if np.isfinite(known.flat[flat]):
+                pick = np.unravel_index(flat, known.shape)
+                chosen = [groups[i][pick[i]] for i in range(n_ct)]
+                scheds = [g.best for g in chosen]
+                return SearchResult(
+                    scheds,
+                    float(known.flat[flat]),
+                    [g.best_J for g in chosen],
+                    float(Eq[pick]),
+                    nlp_count,
+                    it,
+                    {i: solutions.get((i, s)) for i, s in enumerate(scheds)},
+                    failures,
+                    gap_J=float(known.flat[flat] - np.min(total)),
+                    proven=False,
+                )
         flat = int(np.argmin(total))
         best = float(total.flat[flat])
         pick = np.unravel_index(flat, total.shape) if n_ct else ()

@@ -40,6 +40,10 @@ class SolveOptions:
     """Smoothing of sign(d theta/dt) in the spring hysteresis [rad/s]."""
     tol: float = 1e-8
     """IPOPT tolerance."""
+    max_nlps: int | None = None
+    """Budget of unit NLPs for the schedule search; None: search until proven optimal. When
+    the budget runs out the best schedule found is returned with status ``"suboptimal"`` and
+    its gap to the lower bound (``totals["bound_gap_J"]``)."""
     gap_J: float = 0.01
     """Branch-and-bound optimality gap per CT unit: a unit's schedule is accepted once no
     untried schedule's lower bound is more than this below it [J]."""
@@ -59,6 +63,8 @@ class SolveOptions:
         v.positive("eps_rate_rad_s", self.eps_rate_rad_s)
         v.positive("tol", self.tol)
         v.non_negative("gap_J", self.gap_J)
+        if self.max_nlps is not None and (not isinstance(self.max_nlps, int) or self.max_nlps < 1):
+            raise ConfigError("max_nlps", self.max_nlps, "an integer >= 1 or None")
 
     def as_dict(self) -> dict:
         """JSON-ready dict."""

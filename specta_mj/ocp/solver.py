@@ -97,7 +97,12 @@ class OcpSolver:
                     memo[key] = (r.objective_J, r, "")
             return memo[key]
 
-        return branch_and_bound(table, spaces, solve_unit, gap_J=opt.gap_J)
+        def out_of_budget() -> bool:
+            return opt.max_nlps is not None and self._nlp_solves >= opt.max_nlps
+
+        return branch_and_bound(
+            table, spaces, solve_unit, gap_J=opt.gap_J, out_of_budget=out_of_budget
+        )
 
     def _assemble(self, result: SearchResult, params, schedules: list[str]) -> np.ndarray:
         """Joint solution vector from the units' own solutions (exact: the problem separates).
@@ -182,14 +187,23 @@ class OcpSolver:
         elif x0 is None or opt.rising_region:
             return self._fail("failed", f"final NLP: IPOPT {r.status}", base, t_start, nlp_count)
         units, og, totals = evaluate(self.joint, x, params, profile, schedules)
+        status = "optimal"
         message = "optimal schedule by branch and bound" if opt.method == "bnb" else "bonmin"
+        if result is not None:
+            totals["bound_gap_J"] = max(result.gap_J, 0.0) if not result.proven else 0.0
+            if not result.proven:
+                status = "suboptimal"
+                message = (
+                    f"NLP budget ({opt.max_nlps}) reached: best schedule found is within "
+                    f"{result.gap_J:.3g} J of the lower bound"
+                )
         if opt.method == "bnb" and opt.rising_region:
             message += (
                 "; rising region: connected springs' torque depends on the wind, the search's "
                 "separation is approximate there"
             )
         return Solution(
-            status="optimal",
+            status=status,
             message=message,
             t=profile.t,
             segment_edges_s=segment_edges(profile.t, self.joint.seg),
