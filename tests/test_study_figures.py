@@ -108,3 +108,27 @@ def test_report_tables_are_the_stored_numbers(partial_study):
 def test_plotting_a_folder_that_is_no_study_says_so(tmp_path):
     with pytest.raises(SolutionFormatError, match="is not a study folder"):
         write_figures(tmp_path)
+
+
+def test_runs_with_other_axes_line_up_in_one_folder(tmp_path):
+    """A point shared by two runs is stored once; unset --set paths take the design's value."""
+    store = StudyStore(tmp_path)
+    runs = [
+        SweepCfg(MgL=(10, 15), options={"N1": 60}),
+        SweepCfg(overrides=(("unit2.gearbox.eta", (0.59, 0.7)),), options={"N1": 60}),
+    ]
+    summaries = []
+    for cfg in runs:
+        points = expand(cfg)
+        store.begin_run(cfg, points, ["test"])
+        summaries.append(run_sweep(points, store, point_fn=stand_in, workers=0, progress=False))
+    assert (summaries[1].skipped, summaries[1].computed) == (1, 1)  # (MgL 15, eta 0.59)
+    study = load_study(str(tmp_path))
+    df = study.df
+    assert len(df) == 3 and df.key.is_unique
+    assert sorted(zip(df.MgL, df["unit2.gearbox.eta"], strict=True)) == [
+        (10, 0.59),
+        (15, 0.59),
+        (15, 0.7),
+    ]
+    assert study.reference() == {"MgL": 15, "design": "specta-reference", "unit2.gearbox.eta": 0.59}

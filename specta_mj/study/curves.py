@@ -102,7 +102,7 @@ def sensitivity(study: Study, out: Path, points=WORKING_POINTS) -> list[Path]:
     paths = []
     wps = working_points(study, points)
     for axis in study.axes:
-        vals = study.values[axis]
+        vals = [v for v in study.values[axis] if v is not None]
         if axis in TASK_AXES or axis == "hysteresis" or len(vals) < 2:
             continue
         numeric = all(isinstance(v, int | float) for v in vals)
@@ -111,6 +111,7 @@ def sensitivity(study: Study, out: Path, points=WORKING_POINTS) -> list[Path]:
             1, len(wps), figsize=(6 * len(wps), 4), squeeze=False, constrained_layout=True
         )
         for ax, (th, dth) in zip(axs[0], wps, strict=True):
+            marked = False
             for n_h, h in enumerate(study.values["hysteresis"]):
                 s, k, failed, missing = [], [], [], []
                 for x, v in zip(xs, vals, strict=True):
@@ -131,10 +132,11 @@ def sensitivity(study: Study, out: Path, points=WORKING_POINTS) -> list[Path]:
                     ax.plot(xs, k, "s--", color="k", label="stiff")
                 ax.plot(failed, [0] * len(failed), "x", color="red", label=None)
                 ax.plot(missing, [0] * len(missing), "o", mfc="none", color="0.5")
+                marked = marked or bool(failed or missing)
             ax.text(
                 0.01,
                 0.01,
-                "red x at 0: SPECTA failed; open circle: not computed",
+                "red x at 0: SPECTA failed; open circle: not computed" if marked else "",
                 transform=ax.transAxes,
                 fontsize=7,
                 color="0.3",

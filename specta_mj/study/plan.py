@@ -90,6 +90,16 @@ class SweepCfg:
             "timeout_s": self.timeout_s,
         }
 
+    @classmethod
+    def from_dict(cls, d: dict) -> SweepCfg:
+        """Inverse of :meth:`as_dict` (raises ConfigError)."""
+        d = dict(d)
+        for k in ("theta_level_deg", "dtheta_deg", "MgL", "hysteresis", "designs"):
+            if k in d:
+                d[k] = tuple(d[k])
+        d["overrides"] = tuple((p, tuple(v)) for p, v in d.get("overrides", ()))
+        return cls(**d)
+
 
 @dataclass(frozen=True, kw_only=True)
 class PointSpec:
@@ -125,6 +135,18 @@ def point_key(
         default=str,
     )
     return hashlib.sha1(blob.encode()).hexdigest()[:16]
+
+
+def path_value(design: SpectaDesign, path: str):
+    """The value at a ``--set`` path in ``design`` (a part's name for a part; the first
+    field of an ``a+b`` path). Raises UnknownNameError for a path the design lacks."""
+    from specta_mj.design import design_to_dict
+    from specta_mj.design_io import _resolve  # the one walker of dotted paths
+
+    first = path.split("+")[0]
+    node, leaf = _resolve(design_to_dict(design), first.split("."), first)
+    value = node[leaf]
+    return value.get("name") if isinstance(value, dict) else value
 
 
 def _load_specta(source: str) -> SpectaDesign:

@@ -4,8 +4,10 @@ Maps are drawn over ``theta_level_deg x dtheta_deg`` with every other axis held 
 *reference* value: ``MgL = 15 N m`` when swept (the spec's reference; else the value closest
 to it), ``hysteresis`` one map per value, and for ``design`` and every ``--set`` path the
 first value given on the command line (for ``--set`` ranges that start at the catalog value,
-e.g. ``unit2.gearbox.eta=0.59:...``, that is the unmodified design). This is our choice;
-the spec does not say which slice to show.
+e.g. ``unit2.gearbox.eta=0.59:...``, that is the unmodified design). Points of a run that
+did not set a ``--set`` path have the value ``None`` there (the design's own value); when
+that run came first, ``None`` is the reference. This is our choice; the spec does not say
+which slice to show.
 """
 
 from __future__ import annotations
@@ -61,7 +63,7 @@ class Study:
         df = self.df if frame is None else frame
         mask = np.ones(len(df), dtype=bool)
         for a, val in fixed.items():
-            mask &= (df[a] == val).to_numpy()
+            mask &= (df[a].isna() if val is None else df[a] == val).to_numpy()
         return df[mask]
 
 
@@ -74,12 +76,13 @@ def load_study(root: str) -> Study:
     for a in axes:
         seen: list = []
         for frame in (plan, df):
-            if a in frame:
-                for x in frame[a].tolist():
-                    if x is not None and x == x and x not in seen:
-                        seen.append(x)
+            column = frame[a].tolist() if a in frame else [None] * len(frame)
+            for x in column:
+                x = None if x is None or x != x else x  # a run that did not set this path
+                if x not in seen:
+                    seen.append(x)
         if a in TASK_AXES or a in ("MgL", "hysteresis"):
-            seen.sort(key=float)
+            seen = sorted((x for x in seen if x is not None), key=float)
         values[a] = seen
     return Study(root=root, df=df, plan=plan, axes=axes, values=values)
 

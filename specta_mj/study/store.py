@@ -151,9 +151,7 @@ def load_results(root: str | Path):
     df = pd.DataFrame.from_records(store.records())
     if df.empty:
         return pd.DataFrame(columns=["key", *axes, "status", "message"])
-    for a in axes:
-        if a not in df:
-            df[a] = None
+    df = fill_unset(df, root, axes)
     first = ["key", *axes, "status", "message"]
     df = df[first + [c for c in df.columns if c not in first]]
     return df.sort_values(axes, kind="stable", key=_sort_key).reset_index(drop=True)
@@ -175,7 +173,38 @@ def load_plan(root: str | Path):
     for run in StudyStore(root).manifest()["runs"]:
         for p in run["points"]:
             rows[p["key"]] = p
-    return pd.DataFrame.from_records(list(rows.values()))
+    plan = pd.DataFrame.from_records(list(rows.values()))
+    return fill_unset(plan, root, axes_of(root)) if not plan.empty else plan
+
+
+def fill_unset(df, root: str | Path, axes: list[str]):
+    """Fill the ``--set`` coordinates of points from runs that did not set that path with
+    the value in their design (so runs of one folder line up), where it can be found."""
+    paths = [a for a in axes if a not in FIXED_AXES]
+    for a in axes:
+        if a not in df:
+            df[a] = None
+    holes = [a for a in paths if df[a].isna().any()]
+    if not holes:
+        return df
+    from specta_mj.exceptions import SpectaError
+    from specta_mj.study.plan import expand, path_value
+
+    designs = {}
+    for run in StudyStore(root).manifest()["runs"]:
+        try:
+            designs.update({p.key: p.design for p in expand(SweepCfg.from_dict(run["config"]))})
+        except (SpectaError, TypeError):  # a design file moved away: leave its holes
+            continue
+    df = df.astype({a: object for a in holes})
+    for a in holes:
+        for i in df.index[df[a].isna()]:
+            design = designs.get(df.at[i, "key"])
+            try:
+                df.at[i, a] = path_value(design, a) if design is not None else None
+            except SpectaError:
+                pass
+    return df
 
 
 def write_table(root: str | Path) -> Path:
