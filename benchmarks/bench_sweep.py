@@ -28,6 +28,7 @@ def main() -> None:
     ap.add_argument("--theta-level", default="0:170:10")
     ap.add_argument("--dtheta", default="0:30:5")
     ap.add_argument("--hysteresis", default="0,0.1")
+    ap.add_argument("--max-nlps", type=int, default=None, help="NLP budget per point")
     ap.add_argument("--out", default=None, help="study folder (default: a temporary one)")
     ap.add_argument("--keep", action="store_true", help="keep the temporary folder")
     args = ap.parse_args()
@@ -43,6 +44,7 @@ def main() -> None:
             "method": "bnb",
             "rising_region": False,
             "recuperation": True,
+            **({"max_nlps": args.max_nlps} if args.max_nlps is not None else {}),
         },
     )
     root = Path(args.out or tempfile.mkdtemp(prefix="bench_sweep_"))
@@ -58,10 +60,8 @@ def main() -> None:
     df = load_results(root)
     pt = df["point_time_s"].astype(float)
     print(summary.line())
-    print(
-        f"points            {len(df)}  (ok {int((df.status == 'optimal').sum())}, "
-        f"failed {int((df.status != 'optimal').sum())})"
-    )
+    counts = ", ".join(f"{s} {n}" for s, n in df.status.value_counts().items())
+    print(f"points            {len(df)}  ({counts})")
     print(f"wall time         {wall:.1f} s   target <= 180 s")
     print(f"wall per point    {wall / max(len(df), 1):.3f} s")
     print(

@@ -38,6 +38,13 @@ def register(subparsers) -> None:
     p.add_argument("--n2", type=int, default=8, help="lock-state segments (N2)")
     p.add_argument("--method", default="bnb", help="OCP method: bnb or bonmin")
     p.add_argument(
+        "--max-nlps",
+        type=int,
+        default=None,
+        metavar="N",
+        help="NLP budget of the schedule search per point (status suboptimal when reached)",
+    )
+    p.add_argument(
         "--rising-region", action="store_true", help="springs may use their rising region"
     )
     p.add_argument("--no-recuperation", action="store_true", help="clamp negative power at zero")
@@ -71,6 +78,7 @@ def config_from_args(args: argparse.Namespace):
             "method": args.method,
             "rising_region": args.rising_region,
             "recuperation": not args.no_recuperation,
+            **({"max_nlps": args.max_nlps} if args.max_nlps is not None else {}),
         },
         rollout=args.rollout,
         timeout_s=args.point_timeout,

@@ -15,7 +15,7 @@ from specta_mj.exceptions import SolutionFormatError
 from specta_mj.study.figures import _h_tag, _save
 from specta_mj.study.plan import TASK_AXES
 from specta_mj.study.slices import WORKING_POINTS, Study, nearest_point, row_at
-from specta_mj.study.store import OK_STATUS, StudyStore
+from specta_mj.study.store import StudyStore, is_solved
 
 LOSS_COLORS = {"joule_J": "tab:red", "friction_J": "tab:orange", "gearing_J": "tab:blue"}
 SHARED_LOSSES = {"output_gearbox_J": "tab:purple", "hysteresis_J": "tab:green"}
@@ -56,7 +56,7 @@ def loss_bars(study: Study, out: Path, points=WORKING_POINTS) -> list[Path]:
         for h in study.values["hysteresis"]:
             fixed = {**study.reference(), "hysteresis": h, "theta_level_deg": th, "dtheta_deg": dth}
             r = row_at(study, fixed)
-            ok = r is not None and r["status"] == OK_STATUS
+            ok = r is not None and is_solved(r["status"])
             for name in [*(study.units if ok else []), *([SHARED_BAR] if ok else []), "stiff"]:
                 bottom = 0.0
                 kinds = SHARED_LOSSES if name == SHARED_BAR else LOSS_COLORS
@@ -123,7 +123,7 @@ def sensitivity(study: Study, out: Path, points=WORKING_POINTS) -> list[Path]:
                         "dtheta_deg": dth,
                     }
                     r = row_at(study, fixed)
-                    ok = r is not None and r["status"] == OK_STATUS
+                    ok = r is not None and is_solved(r["status"])
                     s.append(_value(r, "specta_energy_J") if ok else np.nan)
                     k.append(_value(r, "stiff_energy_J"))
                     (missing if r is None else failed if not ok else []).append(x)
@@ -162,7 +162,7 @@ def histories(study: Study, out: Path, points=WORKING_POINTS) -> list[Path]:
         for h in study.values["hysteresis"]:
             fixed = {**study.reference(), "hysteresis": h, "theta_level_deg": th, "dtheta_deg": dth}
             r = row_at(study, fixed)
-            if r is None or r["status"] != OK_STATUS:
+            if r is None or not is_solved(r["status"]):
                 continue
             try:
                 sol = load_solution(store.solution_path(r["key"]))

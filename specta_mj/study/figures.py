@@ -29,6 +29,7 @@ from specta_mj.study.slices import (  # noqa: E402
     Study,
     map_grid,
 )
+from specta_mj.study.store import SOLVED  # noqa: E402
 
 
 def _edges(x: np.ndarray) -> np.ndarray:
@@ -166,7 +167,7 @@ def recruited_maps(study: Study, out: Path) -> list[Path]:
     for h in study.values["hysteresis"]:
         fixed = {**study.reference(), "hysteresis": h}
         rows = study.select(**fixed)
-        ok = rows[rows.status == "optimal"]
+        ok = rows[rows.status.isin(SOLVED)]
         found = {_recruited_label(r) for r in ok["recruited"]}
         labels = sorted(found, key=lambda s: (s != "none", len(s), s))
         code = {lab: i for i, lab in enumerate(labels)}

@@ -28,6 +28,7 @@ from typing import Any
 from specta_mj.exceptions import SpectaError, TaskBeyondLimitsError
 from specta_mj.stiff import stiff_baseline
 from specta_mj.study.plan import PointSpec
+from specta_mj.study.store import is_solved
 
 SOLVER_CACHE_SIZE = 4
 """Built solvers a worker thread keeps (one per design x options)."""
@@ -164,7 +165,7 @@ def run_point(spec: PointSpec) -> PointOutcome:
             sol = solver.solve(spec.task)
         rec["status"], rec["message"] = sol.status, sol.message
         rec["solve_time_s"], rec["nlp_count"] = sol.solve_time_s, sol.nlp_count
-        if sol.ok:
+        if is_solved(sol.status):
             rec.update(solution_columns(sol))
             from specta_mj.solution import solution_to_dict
 

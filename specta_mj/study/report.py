@@ -16,7 +16,7 @@ from specta_mj.study.curves import working_points
 from specta_mj.study.figures import write_figures
 from specta_mj.study.plan import TASK_AXES
 from specta_mj.study.slices import LOSS_KINDS, WORKING_POINTS, Study, load_study, row_at
-from specta_mj.study.store import OK_STATUS
+from specta_mj.study.store import SOLVED, is_solved
 
 MAX_FAILURES_LISTED = 40
 
@@ -37,10 +37,19 @@ def _table(header: list[str], rows: list[list]) -> list[str]:
 
 def _counts(study: Study) -> tuple[int, int, int]:
     df = study.df
-    ok = int((df.status == OK_STATUS).sum()) if len(df) else 0
+    ok = int(df.status.isin(SOLVED).sum()) if len(df) else 0
     planned = set(study.plan["key"]) if "key" in study.plan else set()
     missing = len(planned - set(df["key"])) if len(df) else len(planned)
     return ok, len(df) - ok, missing
+
+
+def _suboptimal_note(study: Study) -> str:
+    n = int((study.df.status == "suboptimal").sum()) if len(study.df) else 0
+    if not n:
+        return ""
+    gap = study.df.get("specta_bound_gap_J")
+    worst = f", largest gap to the lower bound {_f(gap.max())} J" if gap is not None else ""
+    return f" {n} solved points are suboptimal (NLP budget reached{worst})."
 
 
 def _grid_section(study: Study) -> list[str]:
@@ -61,7 +70,7 @@ def _grid_section(study: Study) -> list[str]:
 
 def _gain_summary(study: Study, h) -> str:
     rows = study.select(**study.reference(), hysteresis=h)
-    ok = rows[rows.status == OK_STATUS]
+    ok = rows[rows.status.isin(SOLVED)]
     if ok.empty:
         return "No solved point in this slice."
     g = ok["gain_energy_J"].astype(float)
@@ -114,7 +123,7 @@ def _working_section(study: Study, points) -> list[str]:
             if r is None:
                 rows.append([th, dth, h, "not computed", *["-"] * 6])
                 continue
-            if r["status"] != OK_STATUS:
+            if not is_solved(r["status"]):
                 rows.append(
                     [
                         th,
@@ -177,7 +186,7 @@ def _recruit_section(study: Study) -> list[str]:
     out = ["## Recruited CT units", ""]
     for h in study.values["hysteresis"]:
         rows = study.select(**study.reference(), hysteresis=h)
-        ok = rows[rows.status == OK_STATUS]
+        ok = rows[rows.status.isin(SOLVED)]
         counts = ok["recruited"].fillna("").replace("", "none").value_counts()
         out += [f"Hysteresis {h:g}:", ""]
         out += _table(
@@ -192,7 +201,7 @@ def _tag(h) -> str:
 
 
 def _failures(study: Study) -> list[str]:
-    bad = study.df[study.df.status != OK_STATUS] if len(study.df) else study.df
+    bad = study.df[~study.df.status.isin(SOLVED)] if len(study.df) else study.df
     if bad.empty:
         return []
     cols = [a for a in study.axes if a in TASK_AXES or len(study.values[a]) > 1]
@@ -220,7 +229,8 @@ def write_report(root: str | Path, points=WORKING_POINTS) -> Path:
         f"# SPECTA design study: `{root.name}`",
         "",
         f"Written {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} from {ok + failed} "
-        f"stored points: {ok} solved, {failed} failed, {missing} planned but not computed.",
+        f"stored points: {ok} solved, {failed} failed, {missing} planned but not computed."
+        + _suboptimal_note(study),
         "Energies are electrical, recuperation counted negative; the no-regen figures clamp "
         "it at zero.",
         "",

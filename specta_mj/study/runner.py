@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from specta_mj.exceptions import ConfigError
 from specta_mj.study.plan import PointSpec
 from specta_mj.study.point import PointOutcome, base_record, run_point
-from specta_mj.study.store import OK_STATUS, StudyStore
+from specta_mj.study.store import StudyStore, is_solved
 
 PointFn = Callable[[PointSpec], PointOutcome]
 POOL_RESTARTS = 3
@@ -203,9 +203,9 @@ def run_sweep(
     t0 = time.perf_counter()
     done = store.done()
     wanted = {p.key for p in points}
-    keep = {k: s for k, s in done.items() if k in wanted and (s == OK_STATUS or not retry_failed)}
+    keep = {k: s for k, s in done.items() if k in wanted and (is_solved(s) or not retry_failed)}
     todo = [p for p in points if p.key not in keep]
-    failed_before = sum(1 for s in keep.values() if s != OK_STATUS)
+    failed_before = sum(1 for s in keep.values() if not is_solved(s))
     failed_now = 0
     bar = tqdm(
         total=len(points),
@@ -223,7 +223,7 @@ def run_sweep(
         for out in stream:
             store.put(out.key, out.record, out.solution)
             computed += 1
-            if out.record.get("status") != OK_STATUS:
+            if not is_solved(out.record.get("status")):
                 failed_now += 1
             bar.update(1)
             bar.set_postfix(failed=failed_before + failed_now)
@@ -233,7 +233,7 @@ def run_sweep(
         bar.close()
     failures: dict[str, int] = {}
     for key, status in store.done().items():
-        if key in wanted and status != OK_STATUS:
+        if key in wanted and not is_solved(status):
             failures[status] = failures.get(status, 0) + 1
     return SweepSummary(
         planned=len(points),

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from specta_mj.study.plan import TASK_AXES
-from specta_mj.study.store import OK_STATUS, axes_of, load_plan, load_results
+from specta_mj.study.store import axes_of, is_solved, load_plan, load_results
 
 REFERENCE_MGL = 15.0
 """The spec's reference gravity torque [N m]."""
@@ -113,7 +113,7 @@ def map_grid(study: Study, column: str, fixed: dict) -> MapGrid:
         i = int(np.argmin(np.abs(th - float(r["theta_level_deg"]))))
         j = int(np.argmin(np.abs(dth - float(r["dtheta_deg"]))))
         missing[i, j] = False
-        if r["status"] != OK_STATUS and not column.startswith("stiff_"):
+        if not is_solved(r["status"]) and not column.startswith("stiff_"):
             failed[i, j] = True
             continue
         if column in r and r[column] is not None:

@@ -29,8 +29,16 @@ from specta_mj.study.plan import FIXED_AXES, PointSpec, SweepCfg
 
 FORMAT = "specta-study"
 FORMAT_VERSION = 1
-OK_STATUS = "optimal"
-"""Status of a point that solved; every other status is a failure."""
+SOLVED = ("optimal", "suboptimal")
+"""Statuses of a point that has a SPECTA solution (``suboptimal``: the solver's NLP budget
+ran out, ``bound_gap_J`` says how far from proven); every other status is a failure."""
+
+
+def is_solved(status) -> bool:
+    """True for a status in :data:`SOLVED`."""
+    return status in SOLVED
+
+
 STALE_TMP_S = 3600.0
 """Temporary files older than this are leftovers of a killed sweep and are removed."""
 
