@@ -101,4 +101,3 @@ def spring(name: str) -> SpringCfg:
 def design(name: str) -> SpectaDesign | StiffDesign:
     """Catalog design by name (raises UnknownNameError)."""
     return _lookup(DESIGNS, "design", name)
-

@@ -89,17 +89,25 @@ def friction_loss_W(motor: MotorCfg, w_rad_s: Num) -> Num:
     return motor.nu * w_rad_s * w_rad_s
 
 
-def spring_static_torque(spring: SpringCfg, wind_rad: Num, rising_region: bool = True) -> Num:
+def spring_static_torque(
+    spring: SpringCfg, wind_rad: Num, rising_region: bool = True, smooth: float = 0.0
+) -> Num:
     """Spring torque without hysteresis [N m].
 
     With ``rising_region`` the torque rises linearly from 0 at fully unwound to ``T_spring`` at
     the end of the rising region (linear is our assumption), flat after it; otherwise it is
-    ``T_spring`` everywhere (the ideal constant-torque spring).
+    ``T_spring`` everywhere (the ideal constant-torque spring). ``smooth > 0`` rounds the
+    corner at the end of the rising region over about ``smooth`` of its length
+    (``min(1, x) ~ (1 + x - sqrt((1 - x)^2 + smooth^2)) / 2``), for the NLP.
     """
     if not rising_region or spring.rising_rad == 0:
         return spring.T_spring + 0.0 * wind_rad
     x = wind_rad / spring.rising_rad
-    if _symbolic(x):
+    sym = _symbolic(x)
+    if smooth > 0:
+        sqrt = ca.sqrt if sym else np.sqrt
+        return spring.T_spring * 0.5 * (1 + x - sqrt((1 - x) ** 2 + smooth**2))
+    if sym:
         return spring.T_spring * ca.fmax(0, ca.fmin(1, x))
     return spring.T_spring * np.clip(x, 0.0, 1.0)
 

@@ -242,4 +242,6 @@ def lock_states(schedule: str) -> np.ndarray:
     try:
         return np.array([MODE_LOCKS[c] for c in schedule], dtype=int)
     except KeyError as e:
-        raise SolutionFormatError(f"schedule {schedule!r}: unknown mode {e}; allowed L, C, D")
+        raise SolutionFormatError(
+            f"schedule {schedule!r}: unknown mode {e}; allowed L, C, D"
+        ) from None

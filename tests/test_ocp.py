@@ -122,7 +122,10 @@ def test_branch_and_bound_matches_exhaustive_enumeration():
 
 def test_units_separate_exactly_for_flat_springs(solutions):
     """The joint NLP on the found schedule gives the energy the separable search assembled."""
-    for key, task, opts in (("70", T70, SolveOptions()), ("120-hyst", T120, SolveOptions(hysteresis=0.1))):
+    for key, task, opts in (
+        ("70", T70, SolveOptions()),
+        ("120-hyst", T120, SolveOptions(hysteresis=0.1)),
+    ):
         sol = solutions[key]
         solver = OcpSolver(REF, opts)
         params, *_ = task_params(REF, task, opts.N1, None)

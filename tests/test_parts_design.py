@@ -86,6 +86,7 @@ def test_part_validation():
 def test_override_changes_fingerprint():
     d2 = with_override(catalog.REFERENCE_SPECTA, "unit2.gearbox.eta", 0.7)
     assert d2.fingerprint() != catalog.REFERENCE_SPECTA.fingerprint()
-    assert with_override(catalog.REFERENCE_SPECTA, "unit1.motor", "EC-4pole22").ct_units[
-        0
-    ].motor == catalog.EC4POLE22
+    assert (
+        with_override(catalog.REFERENCE_SPECTA, "unit1.motor", "EC-4pole22").ct_units[0].motor
+        == catalog.EC4POLE22
+    )

@@ -24,6 +24,9 @@ import numpy as np
 from specta_mj import physics as ph
 from specta_mj.design import ContinuousUnitCfg, CTUnitCfg
 
+RISING_SMOOTH = 0.02
+"""Rounding of the rising region's corner in the OCP, as a fraction of its length."""
+
 MODES = "LCD"
 """Mode letters: L locked, C charging, D connected (spec section 1)."""
 
@@ -108,8 +111,8 @@ def unit_intervals(
     wind_rate = c_charge * drum_speed - c_connect * w_axis_bar
     dtheta = _diff(theta)
     T_static = 0.5 * (
-        ph.spring_static_torque(sp, theta[1:], spring.rising_region)
-        + ph.spring_static_torque(sp, theta[:-1], spring.rising_region)
+        ph.spring_static_torque(sp, theta[1:], spring.rising_region, RISING_SMOOTH)
+        + ph.spring_static_torque(sp, theta[:-1], spring.rising_region, RISING_SMOOTH)
     )
     T = T_static * (1.0 + spring.hysteresis * ph.sign(wind_rate, eps_rate))
     if spring.hysteresis == 0.0:
@@ -131,9 +134,7 @@ def unit_intervals(
     }
 
 
-def continuous_intervals(
-    unit: ContinuousUnitCfg, h: float, w_axis, T_q, I, eps_W: float
-) -> dict:
+def continuous_intervals(unit: ContinuousUnitCfg, h: float, w_axis, T_q, I, eps_W: float) -> dict:
     """Interval quantities of the continuous unit (rigid on the output axis).
 
     Args:

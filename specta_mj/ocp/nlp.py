@@ -179,7 +179,20 @@ class ScheduleNLP:
             "ipopt.mu_strategy": "adaptive",
         }
         self.solver = ca.nlpsol("specta_ocp", "ipopt", nlp, opts)
+        self._g = ca.Function("g", [x, p], [nlp["g"]])
         self._base_bounds()
+
+    def violation(self, x: np.ndarray, params: np.ndarray, lbx, ubx) -> float:
+        """Largest violation of the constraints and bounds at ``x``."""
+        g = np.asarray(self._g(x, params)).ravel()
+        return float(
+            max(
+                np.max(np.maximum(self.lbg - g, 0.0), initial=0.0),
+                np.max(np.maximum(g - self.ubg, 0.0), initial=0.0),
+                np.max(np.maximum(lbx - x, 0.0), initial=0.0),
+                np.max(np.maximum(x - ubx, 0.0), initial=0.0),
+            )
+        )
 
     # -- bounds ---------------------------------------------------------------------------
 

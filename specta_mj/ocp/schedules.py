@@ -111,6 +111,7 @@ def unit_schedules(
         if c > 0 and c + m.nu * n * d_star < 0:
             d_star = 0.0
         return q(min(max(d_star, d_lo), d_hi))
+
     wind_cost = T_s * (1 + hyst) / gb.eta if not spring.rising_region else 0.0
     wind_return = T_s * (1 - hyst) * gb.eta
 

@@ -72,8 +72,14 @@ class OcpSolver:
         h = float(params[0])
         spaces = [
             unit_schedules(
-                u, nlp.springs[i], profile.theta, nlp.seg, opt.N2,
-                self.design.output_gearbox.n, h, self.recruitable[i],
+                u,
+                nlp.springs[i],
+                profile.theta,
+                nlp.seg,
+                opt.N2,
+                self.design.output_gearbox.n,
+                h,
+                self.recruitable[i],
             )  # fmt: skip
             for i, u in enumerate(self.design.ct_units)
         ]
@@ -179,12 +185,13 @@ class OcpSolver:
         # solutions, kept when it finds a better local optimum (the smoothed NLP is mildly
         # non-convex).
         box = mode_box(schedules, n_ct, opt.N2)
-        r = self.joint.solve(params, *self.joint.mode_bounds(box, box), x0=x0)
+        lbx, ubx = self.joint.mode_bounds(box, box)
+        r = self.joint.solve(params, lbx, ubx, x0=x0)
         nlp_count += 1
         x = x0
         if r.success and (x0 is None or opt.rising_region or r.objective_J < result.energy_J):
             x = r.x
-        elif x0 is None or opt.rising_region:
+        elif x0 is None or self.joint.violation(x0, params, lbx, ubx) > 1e-6:
             return self._fail("failed", f"final NLP: IPOPT {r.status}", base, t_start, nlp_count)
         units, og, totals = evaluate(self.joint, x, params, profile, schedules)
         status = "optimal"
