@@ -23,7 +23,7 @@ from specta_mj.exceptions import ConfigError
 from specta_mj.fileio import write_bytes_atomic
 from specta_mj.parts import TURN
 from specta_mj.solution import Solution, UnitSolution, lock_states
-from specta_mj.table import solve_summary
+from specta_mj.table import has_result, solve_summary
 
 FIGURES = ("angles", "speeds", "torques", "currents", "lock_states", "losses")
 """Names of the PNG files :func:`write_solution_plots` writes (``<name>.png``)."""
@@ -214,10 +214,12 @@ def write_solution_plots(sol: Solution, out_dir: str | Path, dpi: int = 110) -> 
     """Write every figure of :data:`FIGURES` as ``out_dir/<name>.png``; returns the paths.
 
     Raises:
-        ConfigError: the solution is not optimal (there is nothing to plot).
+        ConfigError: the solution carries no result (infeasible or failed).
     """
-    if not sol.ok:
-        raise ConfigError("solution.status", sol.status, '"optimal" (nothing to plot)')
+    if not has_result(sol):
+        raise ConfigError(
+            "solution.status", sol.status, '"optimal" or "suboptimal" (nothing to plot)'
+        )
     out = Path(out_dir)
     paths = []
     for name in FIGURES:

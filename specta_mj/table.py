@@ -7,8 +7,8 @@ asks, included in SPECTA's ``gearing_J``:
 
 .. math:: E_{gearing} = \\sum_i E_{gearing,i} + E_{gearing,out}
 
-A solution that is not optimal yields only ``status``, ``reason``, ``solve_time_s`` and
-``nlp_count``: never a number that looks like a result.
+A solution without a result (infeasible, failed) yields only ``status``, ``reason``,
+``solve_time_s`` and ``nlp_count``: never a number that looks like a result.
 """
 
 from __future__ import annotations
@@ -22,6 +22,15 @@ LOSS_KEYS = ("joule_J", "friction_J", "gearing_J")
 
 MODE_LEGEND = "L locked, C charging, D connected"
 """What the schedule letters mean (spec section 1)."""
+
+RESULT_STATUSES = ("optimal", "suboptimal")
+"""Statuses that carry a usable result: ``suboptimal`` is the best schedule found within an
+NLP budget, with its proven gap to the lower bound in ``totals["bound_gap_J"]``."""
+
+
+def has_result(sol: Solution) -> bool:
+    """True when the solution's figures are a result (optimal, or suboptimal with a gap)."""
+    return sol.status in RESULT_STATUSES
 
 
 def _unit_row(energy: dict, name: str, schedule: str) -> dict:
@@ -48,7 +57,7 @@ def solve_summary(sol: Solution) -> dict:
     ``status``, ``reason``, ``solve_time_s``, ``nlp_count`` only.
     """
     head = {"status": sol.status, "solve_time_s": float(sol.solve_time_s)}
-    if not sol.ok:
+    if not has_result(sol):
         return {**head, "reason": sol.message or "no reason given", "nlp_count": sol.nlp_count}
     units = [_unit_row(u.energy, u.name, u.schedule) for u in sol.units]
     out_J = float(sol.output_gearbox["gearing_J"])
@@ -64,7 +73,11 @@ def solve_summary(sol: Solution) -> dict:
     stiff = _unit_row(sol.stiff, sol.stiff.get("name", "stiff"), "")
     del stiff["name"], stiff["schedule"]
     stiff["violations"] = list(sol.stiff.get("violations", []))
-    return {**head, "nlp_count": sol.nlp_count, "specta": specta, "stiff": stiff}
+    out = {**head, "nlp_count": sol.nlp_count, "specta": specta, "stiff": stiff}
+    if sol.status == "suboptimal":
+        out["bound_gap_J"] = float(sol.totals.get("bound_gap_J", float("nan")))
+        out["reason"] = sol.message
+    return out
 
 
 def _num(x: float | None, width: int = 10) -> str:
@@ -91,7 +104,7 @@ def format_table(sol: Solution) -> str:
     one line with its status and reason.
     """
     s = solve_summary(sol)
-    if not sol.ok:
+    if not has_result(sol):
         return f"SPECTA solve {s['status']}: {s['reason']}"
     task, sp, st = sol.task, s["specta"], s["stiff"]
     opts = sol.options
@@ -105,6 +118,8 @@ def format_table(sol: Solution) -> str:
         "",
         f"{'[J]':<22}{'energy':>10}{'Joule':>10}{'friction':>10}{'gearing':>10}  schedule",
     ]
+    if sol.status == "suboptimal":
+        lines.insert(2, f"NOT PROVEN OPTIMAL: {sol.message}")
     for u in sp["units"]:
         kind = sol.unit(u["name"]).kind
         label = f"{u['name']} ({'CT' if kind == 'ct' else kind})"

@@ -45,6 +45,11 @@ class FakeSolver:
         sys.stderr.write("solver progress on stderr\n")
         if self.result == "optimal":
             return fixture_solution(design, task, stiff=stiff_design)
+        if self.result == "suboptimal":
+            sol = fixture_solution(design, task, stiff=stiff_design)
+            sol.status, sol.message = "suboptimal", "NLP budget (3) reached: within 0.2 J"
+            sol.totals["bound_gap_J"] = 0.2
+            return sol
         if self.result == "crash":
             raise RuntimeError("Error in Function::call for 'solver' [IpoptInterface]\nmore")
         if self.result == "nan":
@@ -117,7 +122,7 @@ def test_arguments_reach_the_solver(fake, tmp_path):
     ref = load_design("scenes/reference.toml")
     assert (design.ct_units, design.continuous) == (ref.ct_units, ref.continuous)
     assert (task.theta_level_deg, task.dtheta_deg, task.load.MgL) == (120.0, 20.0, 12.0)
-    assert (opts.N1, opts.N2, opts.hysteresis) == (100, 4, 0.1)
+    assert (opts.N1, opts.N2, opts.hysteresis, opts.max_nlps) == (100, 4, 0.1, None)
     assert opts.units == ("unit1",)
     assert opts.rising_region and not opts.recuperation and opts.method == "bonmin"
     assert stiff == catalog.STIFF_REFERENCE
@@ -176,6 +181,21 @@ def test_failed_solve_reports_status_and_keeps_old_file(monkeypatch, tmp_path, c
     )
 
 
+def test_suboptimal_is_a_result_with_its_gap(monkeypatch, tmp_path, capfd):
+    monkeypatch.setattr(ocp, "solve", FakeSolver("suboptimal"), raising=False)
+    out = tmp_path / "sol.json"
+    assert main(["solve", "--json", "--max-nlps", "3", "--out", str(out)]) == 0
+    printed, err = capfd.readouterr()
+    obj = json.loads(printed)
+    assert obj["status"] == "suboptimal" and obj["bound_gap_J"] == 0.2
+    assert obj["specta"]["energy_J"] == pytest.approx(load_solution(out).totals["energy_J"])
+    assert err.endswith(
+        "specta: warning: not proven optimal: NLP budget (3) reached: within 0.2 J\n"
+    )
+    assert main(["solve", "--max-nlps", "3"]) == 0
+    assert "NOT PROVEN OPTIMAL: NLP budget (3) reached" in capfd.readouterr().out
+
+
 def test_non_finite_result_is_a_failure(monkeypatch, capfd):
     monkeypatch.setattr(ocp, "solve", FakeSolver("nan"), raising=False)
     assert main(["solve", "--json"]) == 1
@@ -228,6 +248,7 @@ BAD_INPUT = [
     (["--eta-out", "0"], "--eta-out = 0.0 is invalid: allowed (0, 1]"),
     (["--hysteresis", "1.5"], "hysteresis = 1.5 is invalid: allowed [0, 0.99]"),
     (["--n1", "5"], "N1 = 5 is invalid: allowed an integer >= 10"),
+    (["--max-nlps", "0"], "max_nlps = 0 is invalid: allowed an integer >= 1 or None"),
     (
         ["--design", "no-such-design"],
         "design = 'no-such-design' is invalid: allowed a readable TOML file (No such file or "

@@ -2,15 +2,15 @@
 
 Prints the text table of :mod:`specta_mj.table` (or, with ``--json``, exactly one JSON object
 on stdout), and optionally writes the solution file (``--out``, atomically) and PNG figures
-(``--plot``). Exit codes: 0 optimal, 1 infeasible or failed (status and reason, no figures
-that look like a result), 2 bad input (one line naming the field, the value and what is
-allowed).
+(``--plot``). Exit codes: 0 a result (``optimal``, or ``suboptimal`` when ``--max-nlps`` ran
+out, with the proven gap), 1 ``infeasible`` or ``failed`` (status and reason, no figures that
+look like a result), 2 bad input (one line naming the field, the value and what is allowed).
 
 Solver chatter (IPOPT, bonmin) never reaches stdout: it is discarded, or sent to stderr with
-``--verbose``; progress and warnings on ``sys.stderr`` always reach stderr. An exception escaping
-the solver (other than a SpectaError, which is bad input) is reported as status ``failed``
-with its one-line reason (traceback on stderr with ``--verbose``). A failed solve writes
-neither ``--out`` nor ``--plot``, so an existing solution file is kept as it was (our
+``--verbose``; progress and warnings on ``sys.stderr`` always reach stderr. An exception
+escaping the solver (other than a SpectaError, which is bad input) is reported as status
+``failed`` with its one-line reason (traceback on stderr with ``--verbose``). A failed solve
+writes neither ``--out`` nor ``--plot``, so an existing solution file is kept as it was (our
 choice: a failed result must not replace a good one).
 """
 
@@ -33,7 +33,7 @@ from specta_mj.design_io import load_design, with_override
 from specta_mj.exceptions import ConfigError, SpectaError, UnknownNameError
 from specta_mj.parts import LoadCfg
 from specta_mj.solution import Solution, save_solution
-from specta_mj.table import format_table, solve_summary
+from specta_mj.table import format_table, has_result, solve_summary
 from specta_mj.task import TaskCfg
 
 
@@ -121,6 +121,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         choices=("bnb", "bonmin"),
         default="bnb",
         help="schedule search: branch and bound over IPOPT NLPs, or bonmin MINLP",
+    )
+    ocp.add_argument(
+        "--max-nlps",
+        type=int,
+        metavar="N",
+        help="NLP budget of the schedule search; when it runs out the best schedule found is "
+        "reported as suboptimal with its gap (default no budget)",
     )
     out = p.add_argument_group("output")
     out.add_argument("--out", metavar="FILE", help="write the solution file (JSON) here")
@@ -233,7 +240,7 @@ def _on_fd(stream, fd: int) -> bool:
 
 def _finite_or_failed(sol: Solution) -> Solution:
     """Downgrade an 'optimal' solution whose figures are not finite to 'failed'."""
-    if not sol.ok:
+    if not has_result(sol):
         return sol
     s = solve_summary(sol)
     figures = [v for v in s["specta"].values() if isinstance(v, float)]
@@ -287,7 +294,7 @@ def _write_outputs(sol: Solution, args: argparse.Namespace) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Execute ``specta solve``; returns the exit code (0 optimal, 1 not optimal)."""
+    """Execute ``specta solve``; returns the exit code (0 a result, 1 infeasible/failed)."""
     from specta_mj.ocp import SolveOptions
 
     design = _load(args.design, catalog.REFERENCE_SPECTA, SpectaDesign, "--design")
@@ -309,15 +316,18 @@ def run(args: argparse.Namespace) -> int:
         units=parse_units(args.units, design),
         recuperation=not args.no_recuperation,
         method=args.method,
+        max_nlps=args.max_nlps,
     )
     _check_paths(args)
     sol = _solve(design, stiff, task, options, args.verbose)
-    if sol.ok:
+    if has_result(sol):
         _write_outputs(sol, args)
     if args.json:
         sys.stdout.write(json.dumps(solve_summary(sol), allow_nan=False) + "\n")
-    elif sol.ok:
+    elif has_result(sol):
         sys.stdout.write(format_table(sol) + "\n")
     else:
         sys.stderr.write(f"specta: {format_table(sol)}\n")
-    return 0 if sol.ok else 1
+    if sol.status == "suboptimal":
+        sys.stderr.write(f"specta: warning: not proven optimal: {sol.message}\n")
+    return 0 if has_result(sol) else 1
