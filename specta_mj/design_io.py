@@ -153,7 +153,10 @@ def load_design(path: str | Path) -> SpectaDesign | StiffDesign:
     try:
         text = p.read_text()
     except OSError as e:
-        raise ConfigError("design", str(path), f"a readable TOML file ({e.strerror})") from None
+        names = ", ".join(sorted(catalog.DESIGNS))
+        raise ConfigError(
+            "design", str(path), f"a readable TOML file or a catalog design ({names}); {e.strerror}"
+        ) from None
     try:
         d = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:

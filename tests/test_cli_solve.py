@@ -251,8 +251,8 @@ BAD_INPUT = [
     (["--max-nlps", "0"], "max_nlps = 0 is invalid: allowed an integer >= 1 or None"),
     (
         ["--design", "no-such-design"],
-        "design = 'no-such-design' is invalid: allowed a readable TOML file (No such file or "
-        "directory)",
+        "design = 'no-such-design' is invalid: allowed a readable TOML file or a catalog "
+        "design (specta-reference, stiff-reference); No such file or directory",
     ),
     (
         ["--design", "stiff-reference"],

@@ -40,6 +40,10 @@ class SolveOptions:
     """Smoothing of sign(d theta/dt) in the spring hysteresis [rad/s]."""
     tol: float = 1e-8
     """IPOPT tolerance."""
+    polish: bool = False
+    """Re-solve the joint NLP of the chosen schedule from the assembled unit solutions and keep
+    it when better (another local optimum of the mildly non-convex smoothed problem; about
+    0.05 % seen). Always done for bonmin's schedule and with a rising region."""
     max_nlps: int | None = None
     """Budget of unit NLPs for the schedule search; None: search until proven optimal. When
     the budget runs out the best schedule found is returned with status ``"suboptimal"`` and

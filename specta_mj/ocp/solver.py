@@ -4,6 +4,7 @@ stiff baseline, packed into a :class:`~specta_mj.solution.Solution`."""
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -53,6 +54,11 @@ class OcpSolver:
                 "ct_units (count)", len(design.ct_units),
                 f"<= {MAX_CT_UNITS} for method bnb (use method bonmin)",
             )  # fmt: skip
+        if options.eta_out is not None:
+            # carried by the design, so the solution file (and its rollout) has it
+            design = replace(
+                design, output_gearbox=replace(design.output_gearbox, eta=options.eta_out)
+            )
         self.design, self.options = design, options
         self.recruitable = [options.units is None or n in options.units for n in names]
         self.joint = ScheduleNLP(design, options)
@@ -181,18 +187,21 @@ class OcpSolver:
             x0 = self._assemble(result, params, schedules)
 
         # The joint fixed-schedule NLP: needed for bonmin's schedule and with a rising region
-        # (the units do not separate exactly); otherwise a polish from the assembled unit
+        # (the units do not separate exactly); on request a polish from the assembled unit
         # solutions, kept when it finds a better local optimum (the smoothed NLP is mildly
         # non-convex).
-        box = mode_box(schedules, n_ct, opt.N2)
-        lbx, ubx = self.joint.mode_bounds(box, box)
-        r = self.joint.solve(params, lbx, ubx, x0=x0)
-        nlp_count += 1
         x = x0
-        if r.success and (x0 is None or opt.rising_region or r.objective_J < result.energy_J):
-            x = r.x
-        elif x0 is None or self.joint.violation(x0, params, lbx, ubx) > 1e-6:
-            return self._fail("failed", f"final NLP: IPOPT {r.status}", base, t_start, nlp_count)
+        if x0 is None or opt.rising_region or opt.polish:
+            box = mode_box(schedules, n_ct, opt.N2)
+            lbx, ubx = self.joint.mode_bounds(box, box)
+            r = self.joint.solve(params, lbx, ubx, x0=x0)
+            nlp_count += 1
+            if r.success and (x0 is None or opt.rising_region or r.objective_J < result.energy_J):
+                x = r.x
+            elif x0 is None or self.joint.violation(x0, params, lbx, ubx) > 1e-6:
+                return self._fail(
+                    "failed", f"final NLP: IPOPT {r.status}", base, t_start, nlp_count
+                )
         units, og, totals = evaluate(self.joint, x, params, profile, schedules)
         status = "optimal"
         message = "optimal schedule by branch and bound" if opt.method == "bnb" else "bonmin"
