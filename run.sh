@@ -9,8 +9,9 @@ setup() {
   if [ ! -x .venv/bin/python ]; then
     python3 -m venv .venv
   fi
-  .venv/bin/python -m pip install -q --upgrade pip >/dev/null
-  .venv/bin/python -m pip install -q -e '.[test]'
+  # pip's and setuptools' chatter goes to a log; it is shown when the install fails
+  .venv/bin/python -m pip install -q --upgrade pip >.venv/setup.log 2>&1 || { cat .venv/setup.log; exit 1; }
+  .venv/bin/python -m pip install -q -e '.[test]' >>.venv/setup.log 2>&1 || { cat .venv/setup.log; exit 1; }
 }
 
 browser() {
