@@ -62,7 +62,6 @@ def test_rollout_check_is_stored(capsys, tmp_path):
     assert r.rollout_energy_J == pytest.approx(r.specta_energy_J, rel=0.1)
 
 
-@pytest.mark.slow
 def test_sweep_on_a_dask_cluster_then_plot_and_report(capsys, tmp_path):
     distributed = pytest.importorskip("distributed")
     grid = ["--theta-level", "60,120", "--dtheta", "10", "--hysteresis", "0,0.1"]

@@ -9,7 +9,6 @@ import time
 
 import numpy as np
 import pandas as pd
-import pytest
 
 from specta_mj.study.store import load_results
 
@@ -41,7 +40,6 @@ def assert_same_results(a: pd.DataFrame, b: pd.DataFrame):
             assert x.tolist() == y.tolist(), col
 
 
-@pytest.mark.slow
 def test_kill_9_then_same_command_resumes_to_the_uninterrupted_result(tmp_path):
     killed = tmp_path / "killed"
     proc = sweep(killed, start_new_session=True)
