@@ -30,6 +30,7 @@ search's gap, is the tolerance of the optimality claim.
 
 from __future__ import annotations
 
+import functools
 import itertools
 from dataclasses import dataclass
 
@@ -56,10 +57,15 @@ class ScheduleInfo:
     """Bit j set when the unit is connected (D) in segment j."""
     lower_bound_J: float
     """Valid lower bound of the unit's electrical energy under this schedule."""
-    problem_key: tuple = ()
-    """Schedules with equal keys pose the same problem to the unit's own motor: the same
-    charging segments and, between them, runs with the same admissible entry winds and net
-    wind shift (e.g. ``D`` and ``L`` while the link stands still). Their energies are equal."""
+    context: tuple = ()
+    """(connected-segment windows, wind_min, wind_max) for :meth:`problem_key`."""
+
+    def problem_key(self) -> tuple:
+        """Schedules with equal keys pose the same problem to the unit's own motor: the same
+        charging segments and, between them, runs with the same admissible entry winds and
+        net wind shift (e.g. ``D`` and ``L`` while the link stands still). Their energies are
+        equal."""
+        return _problem_key(self.schedule, *self.context)
 
 
 def segment_nodes(seg: np.ndarray, n_segments: int) -> list[np.ndarray]:
@@ -99,37 +105,91 @@ def unit_schedules(
     T_static_min = T_s * (0.0 if spring.rising_region else 1.0)
     impulse_min = tau * T_static_min * (1 - hyst) * gb.eta / gb.n - unit.J_motor_side * m.w_max
 
-    def copper_friction_J(j: int, d_lo: float, d_hi: float) -> float:
-        """Least copper + friction loss of charging segment j over wind changes [d_lo, d_hi]."""
-        c, t, n = impulse_min[j], tau[j], gb.n
-
-        def q(d):
-            return (m.R * (max(c + m.nu * n * d, 0.0) / m.k_t) ** 2 + m.nu * (n * d) ** 2) / t
-
-        # convex in d: the stationary point (on the branch c + nu n d > 0), clipped
-        d_star = -m.R * c / (n * (m.k_t**2 + m.R * m.nu)) if c > 0 else 0.0
-        if c > 0 and c + m.nu * n * d_star < 0:
-            d_star = 0.0
-        return q(min(max(d_star, d_lo), d_hi))
-
     wind_cost = T_s * (1 + hyst) / gb.eta if not spring.rising_region else 0.0
     wind_return = T_s * (1 - hyst) * gb.eta
 
-    letters = "LCD" if recruitable else "L"
-    out = []
-    for sched in itertools.product(letters, repeat=n_segments):
-        info = _evaluate(sched, windows, lo, hi)
-        if info is None:
-            continue
-        up, net, ranges = info
-        bound = sum(copper_friction_J(j, *ranges[j]) for j in ranges)
-        if ranges:
-            # total winding by the motor 'up', unwinding up - net; cost >= a up - b (up - net)
-            bound += wind_cost * up - wind_return * (up - net)
-        mask = sum(1 << j for j, c in enumerate(sched) if c == "D")
-        out.append(ScheduleInfo("".join(sched), mask, bound, _problem_key(sched, windows, lo, hi)))
+    codes = _all_codes(n_segments, recruitable)
+    feasible, up, net, d_lo, d_hi = _propagate(codes, windows, lo, hi)
+    charging = codes == _C
+    d_star = np.where(impulse_min > 0, -m.R * impulse_min / (gb.n * (m.k_t**2 + m.R * m.nu)), 0.0)
+    d_star = np.where(impulse_min + m.nu * gb.n * d_star < 0, 0.0, d_star)
+    d = np.clip(d_star, d_lo, d_hi)  # convex in d: the clipped stationary point is the minimum
+    copper = m.R * (np.maximum(impulse_min + m.nu * gb.n * d, 0.0) / m.k_t) ** 2
+    q = (copper + m.nu * (gb.n * d) ** 2) / tau
+    bound = np.sum(np.where(charging, q, 0.0), axis=1)
+    # total winding by the motor 'up', unwinding up - net; cost >= a up - b (up - net)
+    bound += np.where(charging.any(axis=1), wind_cost * up - wind_return * (up - net), 0.0)
+    masks = np.sum(np.where(codes == _D, 1 << np.arange(n_segments), 0), axis=1)
+    names = _names(n_segments, recruitable)
+    win = tuple(windows)
+    out = [
+        ScheduleInfo(names[k], int(masks[k]), float(bound[k]), (win, lo, hi))
+        for k in np.flatnonzero(feasible)
+    ]
     out.sort(key=lambda s: (s.schedule != "L" * n_segments, s.lower_bound_J))
     return out
+
+
+_L, _C, _D = 0, 1, 2
+
+
+@functools.cache
+def _all_codes(n_segments: int, recruitable: bool) -> np.ndarray:
+    """Every mode sequence as an (M, N2) array of 0 (L), 1 (C), 2 (D)."""
+    letters = (_L, _C, _D) if recruitable else (_L,)
+    return np.array(list(itertools.product(letters, repeat=n_segments)), dtype=np.int8)
+
+
+@functools.cache
+def _names(n_segments: int, recruitable: bool) -> tuple[str, ...]:
+    return tuple("".join("LCD"[c] for c in row) for row in _all_codes(n_segments, recruitable))
+
+
+def _propagate(codes: np.ndarray, windows, lo: float, hi: float):
+    """Feasibility and wind bookkeeping of every schedule at once.
+
+    Backwards, the winds at the start of each segment from which the schedule can still end
+    at ``lo`` (an interval per schedule); forwards, the winds reachable there. For a charging
+    segment the wind change it admits lies in ``[d_lo, d_hi]``; the greedy nearest-point
+    policy gives the least total winding ``up`` and the net change ``net`` charging must make.
+
+    Returns:
+        ``(feasible, up, net, d_lo, d_hi)``; the last two are (M, N2), valid where charging.
+    """
+    M, S = codes.shape
+    tol = 1e-12
+    a = np.full((M, S + 1), lo)
+    b = np.full((M, S + 1), lo)
+    ok = np.ones(M, dtype=bool)
+    for j in range(S - 1, -1, -1):
+        c = codes[:, j]
+        w_lo, w_hi, shift = windows[j]
+        a_d, b_d = np.maximum(w_lo, a[:, j + 1] - shift), np.minimum(w_hi, b[:, j + 1] - shift)
+        a[:, j] = np.where(c == _L, a[:, j + 1], np.where(c == _C, lo, a_d))
+        b[:, j] = np.where(c == _L, b[:, j + 1], np.where(c == _C, hi, b_d))
+        ok &= a[:, j] <= b[:, j] + tol
+    ok &= (a[:, 0] - tol <= lo) & (lo <= b[:, 0] + tol)
+    d_lo = np.zeros((M, S))
+    d_hi = np.zeros((M, S))
+    r_lo = np.full(M, lo)
+    r_hi = np.full(M, lo)
+    w = np.full(M, lo)
+    up = np.zeros(M)
+    net = np.zeros(M)
+    for j in range(S):
+        c = codes[:, j]
+        shift = windows[j][2]
+        r_lo, r_hi = np.maximum(r_lo, a[:, j]), np.minimum(r_hi, b[:, j])
+        x_lo, x_hi = a[:, j + 1], b[:, j + 1]
+        d_lo[:, j], d_hi[:, j] = x_lo - r_hi, x_hi - r_lo
+        target = np.clip(w, x_lo, x_hi)
+        charge = c == _C
+        up += np.where(charge, np.maximum(target - w, 0.0), 0.0)
+        net += np.where(charge, target - w, 0.0)
+        w = np.where(charge, target, np.where(c == _D, w + shift, w))
+        r_lo = np.where(charge, x_lo, np.where(c == _D, r_lo + shift, r_lo))
+        r_hi = np.where(charge, x_hi, np.where(c == _D, r_hi + shift, r_hi))
+    return ok, up, net, d_lo, d_hi
 
 
 def _problem_key(sched, windows, lo: float, hi: float) -> tuple:
@@ -147,55 +207,3 @@ def _problem_key(sched, windows, lo: float, hi: float) -> tuple:
             shift += s
     key.append((round(a, 9), round(b, 9), round(shift, 9)))
     return tuple(key)
-
-
-def _evaluate(sched, windows, lo, hi):
-    """Feasibility and minimum motor winding of a schedule, or None if infeasible.
-
-    Returns:
-        ``(up, net, ranges)``: the least total winding the motor must do over charging
-        segments, the net wind change charging segments must make (``= - sum of connected
-        shifts``), and for each charging segment ``j`` the range of wind changes it admits.
-    """
-    S = len(sched)
-    # backward: admissible winds at the start of each segment, as [a, b] intervals
-    feas = [None] * (S + 1)
-    feas[S] = (lo, lo)
-    for j in range(S - 1, -1, -1):
-        a, b = feas[j + 1]
-        c = sched[j]
-        if c == "L":
-            feas[j] = (a, b)
-        elif c == "C":
-            feas[j] = (lo, hi)
-        else:
-            w_lo, w_hi, shift = windows[j]
-            a2, b2 = max(w_lo, a - shift), min(w_hi, b - shift)
-            if a2 > b2 + 1e-12:
-                return None
-            feas[j] = (a2, b2)
-    a, b = feas[0]
-    if not (a - 1e-12 <= lo <= b + 1e-12):
-        return None
-    # forward: winds reachable at the start of each segment (and completable)
-    ranges = {}
-    r_lo = r_hi = lo
-    for j, c in enumerate(sched):
-        r_lo, r_hi = max(r_lo, feas[j][0]), min(r_hi, feas[j][1])
-        if c == "C":
-            x_lo, x_hi = feas[j + 1]
-            ranges[j] = (x_lo - r_hi, x_hi - r_lo)
-            r_lo, r_hi = x_lo, x_hi
-        elif c == "D":
-            r_lo, r_hi = r_lo + windows[j][2], r_hi + windows[j][2]
-    w, up, net = lo, 0.0, 0.0
-    for j, c in enumerate(sched):
-        if c == "C":
-            a, b = feas[j + 1]
-            target = min(max(w, a), b)
-            up += max(target - w, 0.0)
-            net += target - w
-            w = target
-        elif c == "D":
-            w += windows[j][2]
-    return up, net, ranges

@@ -90,13 +90,13 @@ class OcpSolver:
             for i, u in enumerate(self.design.ct_units)
         ]
         table = continuous_table(self.design, opt, nlp.springs, params, nlp.seg)
-        keys = {(i, info.schedule): info.problem_key for i, sp in enumerate(spaces) for info in sp}
+        infos = {(i, info.schedule): info for i, sp in enumerate(spaces) for info in sp}
         memo: dict = {}
 
         def solve_unit(i: int, schedule: str):
             if "C" not in schedule:  # motor never coupled: it rests, no current, no energy
                 return 0.0, None, ""
-            key = (i, keys[(i, schedule)])
+            key = (i, infos[(i, schedule)].problem_key())
             if key not in memo:
                 un = self.unit_nlp(i)
                 scheds = [schedule if k == i else "L" * opt.N2 for k in range(n_ct)]
