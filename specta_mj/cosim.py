@@ -368,8 +368,8 @@ def rollout(
                 vlim(qv[motor_dofs])
             ctrl[:] = ctrl_tab[k]
             for src, app, c, kf, kb in gbs:
-                T = c * qfc[src]
-                qa[app] = T * (kf if T * qv[app] >= 0.0 else kb)
+                T = c * qfc.item(src)  # .item(): a Python float, cheaper than a numpy scalar
+                qa[app] = T * (kf if T * qv.item(app) >= 0.0 else kb)
             step(model, data)
             V[k + 1] = qv
             F[k] = af
