@@ -188,6 +188,18 @@ def _resolve(d: dict, parts: list[str], full: str) -> tuple[dict, str]:
     return node, leaf
 
 
+def get_value(design: SpectaDesign | StiffDesign, path: str) -> Any:
+    """The value at dotted ``path`` in ``design`` (a part's name when the path ends at a
+    part, e.g. ``unit1.motor``).
+
+    Raises:
+        UnknownNameError: the path does not exist.
+    """
+    node, leaf = _resolve(design_to_dict(design), path.split("."), path)
+    value = node[leaf]
+    return value.get("name") if isinstance(value, dict) else value
+
+
 def with_override(design: SpectaDesign | StiffDesign, path: str, value: Any):
     """Return a copy of ``design`` with the field at dotted ``path`` set to ``value``.
 

@@ -90,3 +90,14 @@ def test_override_changes_fingerprint():
         with_override(catalog.REFERENCE_SPECTA, "unit1.motor", "EC-4pole22").ct_units[0].motor
         == catalog.EC4POLE22
     )
+
+
+def test_get_value_reads_dotted_paths():
+    from specta_mj.design_io import get_value
+
+    ref = catalog.REFERENCE_SPECTA
+    assert get_value(ref, "unit2.gearbox.eta") == 0.59
+    assert get_value(ref, "unit1.motor") == "EC60flat"
+    assert get_value(ref, "output_gearbox.n") == 10.0
+    with pytest.raises(UnknownNameError, match="unit9"):
+        get_value(ref, "unit9.gearbox.eta")

@@ -140,13 +140,9 @@ def point_key(
 def path_value(design: SpectaDesign, path: str):
     """The value at a ``--set`` path in ``design`` (a part's name for a part; the first
     field of an ``a+b`` path). Raises UnknownNameError for a path the design lacks."""
-    from specta_mj.design import design_to_dict
-    from specta_mj.design_io import _resolve  # the one walker of dotted paths
+    from specta_mj.design_io import get_value
 
-    first = path.split("+")[0]
-    node, leaf = _resolve(design_to_dict(design), first.split("."), first)
-    value = node[leaf]
-    return value.get("name") if isinstance(value, dict) else value
+    return get_value(design, path.split("+")[0])
 
 
 def _load_specta(source: str) -> SpectaDesign:
