@@ -43,6 +43,16 @@ def _non_background_fraction(img: np.ndarray) -> float:
     return float(np.mean(np.abs(flat - bg).sum(axis=1) > 40))
 
 
+def _stop(proc: subprocess.Popen) -> int:
+    """SIGTERM the viewer (it should exit 0); kill it if it hangs. Returns the exit code."""
+    proc.send_signal(signal.SIGTERM)
+    try:
+        return proc.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        return proc.wait()
+
+
 def _wait_for_scene(page, timeout_s: float = 30.0) -> np.ndarray:
     """Screenshots of the 3D canvas until the link and drums are drawn."""
     canvas = page.locator("canvas").first
@@ -96,12 +106,7 @@ def test_cli_view_serves_a_log_end_to_end(tmp_path):
             finally:
                 browser.close()
     finally:
-        proc.send_signal(signal.SIGTERM)
-        try:
-            code = proc.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            code = proc.wait()
+        code = _stop(proc)
     assert code == 0, proc.stderr.read()
 
 
@@ -146,10 +151,5 @@ def test_cli_live_mode_charges_a_spring_from_the_browser():
             finally:
                 browser.close()
     finally:
-        proc.send_signal(signal.SIGTERM)
-        try:
-            code = proc.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            code = proc.wait()
+        code = _stop(proc)
     assert code == 0, proc.stderr.read()
