@@ -213,6 +213,13 @@ class OcpSolver:
                     f"NLP budget ({opt.max_nlps}) reached: best schedule found is within "
                     f"{result.gap_J:.3g} J of the lower bound"
                 )
+        if result is not None and result.failures:
+            # a unit NLP that neither converged nor proved infeasibility is skipped as if
+            # infeasible: say so, the optimum is then only over the schedules that solved
+            message += (
+                f"; {len(result.failures)} unit NLP(s) did not converge and were skipped "
+                f"(first: {result.failures[0]})"
+            )
         if opt.method == "bnb" and opt.rising_region:
             message += (
                 "; rising region: connected springs' torque depends on the wind, the search's "
